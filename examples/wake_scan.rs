@@ -98,6 +98,7 @@ fn main() -> anyhow::Result<()> {
     let ev = match eval.as_str() {
         "f64" => Evaluator::DirectF64,
         "tree" => Evaluator::Tree { tol: 1e-4 },
+        "treechecked" => Evaluator::TreeChecked { tol: 1e-4 },
         _ => Evaluator::Direct(Backend::Cpu),
     };
     let t0 = std::time::Instant::now();

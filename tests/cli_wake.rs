@@ -176,11 +176,53 @@ fn batch_run_reports_progress_per_revolution() {
         assert!(err.contains(line), "{err}");
     }
     let hist = std::fs::read_to_string(out.join("history.csv")).unwrap();
-    assert!(hist.starts_with("step,psi_deg,ct,cq,gamma_max_m2_s,segments,step_wall_s\n"));
+    assert!(hist.starts_with("step,psi_deg,ct,cq,gamma_max_m2_s,segments,step_wall_s,clipped\n"));
     for l in hist.lines().skip(1) {
-        let t: f64 = l.rsplit(',').next().unwrap().parse().unwrap();
+        let t: f64 = l.split(',').nth(6).unwrap().parse().unwrap();
         assert!((0.0..60.0).contains(&t), "{l}");
     }
+}
+
+/// history.csv's `clipped` column counts the node velocities the blow-up guard clipped in each
+/// step, and sums to the total the run reports on stderr (a guard of 0.3 x Omega R clips a few
+/// nodes of the impulsive start's starting vortex, measured: 4 in one step, without stopping the
+/// run).
+#[test]
+fn history_counts_clipped_nodes_per_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("study.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "model = {MODEL:?}\nmode = \"hover\"\nrevs = 2.0\ncollective_deg = 18.0\n[wake]\ntrailers = 3\ndpsi_deg = 30.0\nmax_induced_over_tip_speed = 0.3\n"
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = hhc()
+        .args(["wake", "study"])
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    let total: usize = err
+        .split("the blow-up guard clipped ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no clip warning: {err}"));
+    let hist = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let per_step: Vec<usize> = hist
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(per_step.len(), 24);
+    assert!(total > 0);
+    assert_eq!(per_step.iter().sum::<usize>(), total, "{hist}");
 }
 
 /// `hhc bench wake --from WAKE.vtp` reads back the wake `hhc wake hover` wrote: the segments are

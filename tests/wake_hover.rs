@@ -473,3 +473,50 @@ fn wide_clipping_stops_the_run_as_diverged() {
         other => panic!("expected Diverged, got {other:?}"),
     }
 }
+
+/// `max_core_radius_over_r` bounds every core: with a cap (0.009 R = 74 mm) below the cores
+/// Squire's law and the strain correction give a 2-revolution hover wake (up to about 0.1 m),
+/// no core exceeds it and the strain correction reports the cores it stopped; the default cap
+/// (0.25 R) leaves that wake's cores alone. Values outside (0, 10] are refused by name.
+#[test]
+fn core_radius_cap_bounds_the_cores() {
+    let m = verify::uh60a().unwrap();
+    let base = WakeOptions {
+        dpsi_deg: 15.0,
+        trailers: 4,
+        revs: 2.0,
+        ..WakeOptions::default()
+    };
+    let max_core = |opts: &WakeOptions| {
+        let mut w = FreeWake::new(&m, opts, Evaluator::Direct(Backend::Cpu)).unwrap();
+        w.run_revs(2.0, |_| {}).unwrap();
+        let mut rc = 0.0f64;
+        for f in 0..m.blades * opts.trailers {
+            for j in 0..w.lattice.count - 1 {
+                if w.segment_active(f, j) {
+                    rc = rc.max(w.core_radius(f, j));
+                }
+            }
+        }
+        (rc, w.capped_cores)
+    };
+    let (free_rc, free_capped) = max_core(&base);
+    let cap = 0.009 * m.radius_m;
+    assert!(free_rc > 1.2 * cap, "uncapped largest core {free_rc} m");
+    assert_eq!(free_capped, 0);
+    let capped = WakeOptions {
+        max_core_radius_over_r: 0.009,
+        ..base.clone()
+    };
+    let (rc, n) = max_core(&capped);
+    assert!(rc <= cap * (1.0 + 1e-12), "{rc} > {cap}");
+    assert!(n > 0, "the strain correction never reached the cap");
+    for bad in [0.0, -1.0, 11.0, f64::NAN] {
+        let o = WakeOptions {
+            max_core_radius_over_r: bad,
+            ..base.clone()
+        };
+        let e = o.validate().unwrap_err().to_string();
+        assert!(e.contains("wake.max_core_radius_over_r"), "{e}");
+    }
+}

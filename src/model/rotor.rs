@@ -207,6 +207,11 @@ pub struct WakeOptions {
     /// Weight w of Peters-He inflow in the lifting line's inflow, `(1 - w) v_wake + w v_PH`
     /// (0 = pure free wake; truncation from `[aero] harmonics`, `highest_power`).
     pub peters_he_blend: f64,
+    /// Largest core radius / R: the filament-strain correction (and Squire's growth) stop
+    /// there. Where a disordered wake compresses a filament, volume conservation alone inflates
+    /// its core without bound (25.6 m was seen on an 8.2 m rotor); a core larger than a fraction
+    /// of the rotor radius is no longer a vortex core.
+    pub max_core_radius_over_r: f64,
 }
 
 impl Default for WakeOptions {
@@ -234,6 +239,7 @@ impl Default for WakeOptions {
             cl_max: 1.4,
             cd0: 0.008,
             peters_he_blend: 0.0,
+            max_core_radius_over_r: 0.25,
         }
     }
 }
@@ -307,6 +313,15 @@ impl WakeOptions {
             return bad(
                 "peters_he_blend",
                 format!("{} must be in [0, 1]", self.peters_he_blend),
+            );
+        }
+        if !(self.max_core_radius_over_r.is_finite()
+            && self.max_core_radius_over_r > 0.0
+            && self.max_core_radius_over_r <= 10.0)
+        {
+            return bad(
+                "max_core_radius_over_r",
+                format!("{} must be in (0, 10]", self.max_core_radius_over_r),
             );
         }
         Ok(())

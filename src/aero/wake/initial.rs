@@ -115,6 +115,7 @@ impl FreeWake {
         }
         let nu = self.model.atmosphere.kinematic_viscosity_m2_s;
         let dt = self.dpsi() / self.model.omega_rad_s;
+        let cap = self.max_core_m();
         for b in 0..nb {
             for k in 0..nt {
                 let f = b * nt + k;
@@ -123,8 +124,9 @@ impl FreeWake {
                     let g = self.trailed_gamma(f, j).abs();
                     let delta = 1.0 + self.opts.squire_a1 * g / nu;
                     let t = j as f64 * dt;
-                    self.rc[f * na + j] =
-                        (rc0 * rc0 + 4.0 * LAMB_OSEEN_ALPHA * delta * nu * t).sqrt();
+                    self.rc[f * na + j] = (rc0 * rc0 + 4.0 * LAMB_OSEEN_ALPHA * delta * nu * t)
+                        .sqrt()
+                        .min(cap);
                 }
             }
         }

@@ -143,6 +143,9 @@ pub struct FreeWake {
     pub last_segments: usize,
     /// Times the blow-up guard clipped a node velocity (total).
     pub clipped: usize,
+    /// Times the strain correction would have grown a core beyond
+    /// [`FreeWake::max_core_m`] and was stopped there (total).
+    pub capped_cores: usize,
     /// Evaluations (with `velocity = "tree-checked"`) whose sampled error exceeded the
     /// tolerance and that were redone with the treecode's core bound.
     pub checked_fallbacks: usize,
@@ -221,6 +224,7 @@ impl FreeWake {
             eval,
             last_segments: 0,
             clipped: 0,
+            capped_cores: 0,
             checked_fallbacks: 0,
             evaluations: 0,
             blend: None,
@@ -425,6 +429,7 @@ impl FreeWake {
         }
         let nu = self.model.atmosphere.kinematic_viscosity_m2_s;
         let dt = self.dpsi() / self.model.omega_rad_s;
+        let cap = self.max_core_m();
         for b in 0..nb {
             for m in 0..nt {
                 let f = b * nt + m;
@@ -437,7 +442,7 @@ impl FreeWake {
                     let g = self.ring_at(b, m as isize - 1, j) - self.ring_at(b, m as isize, j);
                     let delta = 1.0 + self.opts.squire_a1 * g.abs() / nu;
                     let r2 = self.rc[base + j].powi(2) + 4.0 * LAMB_OSEEN_ALPHA * delta * nu * dt;
-                    self.rc[base + j] = r2.sqrt();
+                    self.rc[base + j] = r2.sqrt().min(cap);
                 }
             }
         }
@@ -475,18 +480,29 @@ impl FreeWake {
         }
     }
 
+    /// Largest core radius (m): `max_core_radius_over_r` x R.
+    pub fn max_core_m(&self) -> f64 {
+        self.opts.max_core_radius_over_r * self.model.radius_m
+    }
+
     /// Filament-strain correction r_c *= sqrt(l_old / l_new) (volume of the core conserved;
-    /// Bhagwat & Leishman 2002), then store the new lengths.
-    fn strain(&mut self) {
+    /// Bhagwat & Leishman 2002), at most [`FreeWake::max_core_m`] (counted in
+    /// [`FreeWake::capped_cores`]), then store the new lengths.
+    pub(super) fn strain(&mut self) {
         let na = self.n_age;
         let count = self.lattice.count;
+        let cap = self.max_core_m();
         for f in 0..self.lattice.n_fil {
             for j in 0..count.saturating_sub(1) {
                 let k = f * na + j;
                 let l_new = norm(sub(self.lattice.pos[k + 1], self.lattice.pos[k]));
                 let l_old = self.len[k];
                 if j > 0 && l_old > 0.0 && l_new > 0.0 {
-                    self.rc[k] *= (l_old / l_new).sqrt();
+                    let r = self.rc[k] * (l_old / l_new).sqrt();
+                    if r > cap {
+                        self.capped_cores += 1;
+                    }
+                    self.rc[k] = r.min(cap);
                 }
                 self.len[k] = l_new;
             }

@@ -166,6 +166,7 @@ impl RunConfig {
         let mut clock = std::time::Instant::now();
         let start = clock;
         let per_rev_steps = (per_rev.round() as usize).max(1);
+        let mut clipped_before = 0usize;
         let summary = w.run_revs(self.revs, |w| {
             let step_s = clock.elapsed().as_secs_f64();
             clock = std::time::Instant::now();
@@ -177,7 +178,9 @@ impl RunConfig {
                 w.loads.gamma_max_m2_s,
                 w.last_segments as f64,
                 step_s,
+                (w.clipped - clipped_before) as f64,
             ]);
+            clipped_before = w.clipped;
             bar.set_position(w.steps as u64);
             if progress == Progress::Lines && w.steps % per_rev_steps == 0 {
                 let el = start.elapsed().as_secs_f64();
@@ -210,12 +213,15 @@ impl RunConfig {
         output::write_tip_csv(&w, &out.join("tip_vortex.csv"))?;
         output::write_disk_csv(&w, &out.join("disk_inflow.csv"), 20, 36)?;
         write_atomic(out.join("history.csv"), |o| {
-            writeln!(o, "step,psi_deg,ct,cq,gamma_max_m2_s,segments,step_wall_s")?;
+            writeln!(
+                o,
+                "step,psi_deg,ct,cq,gamma_max_m2_s,segments,step_wall_s,clipped"
+            )?;
             for h in &history {
                 writeln!(
                     o,
-                    "{},{:.4},{:.8e},{:.8e},{:.6e},{},{:.4}",
-                    h[0] as usize, h[1], h[2], h[3], h[4], h[5] as usize, h[6]
+                    "{},{:.4},{:.8e},{:.8e},{:.6e},{},{:.4},{}",
+                    h[0] as usize, h[1], h[2], h[3], h[4], h[5] as usize, h[6], h[7] as usize
                 )?;
             }
             Ok(())
@@ -228,8 +234,14 @@ impl RunConfig {
         }
         if w.clipped > 0 {
             eprintln!(
-                "warning: the blow-up guard clipped {} node velocities to {} x Omega R",
+                "warning: the blow-up guard clipped {} node velocities to {} x Omega R (per step: history.csv, column clipped)",
                 w.clipped, self.opts.max_induced_over_tip_speed
+            );
+        }
+        if w.capped_cores > 0 {
+            eprintln!(
+                "warning: {} core radii reached wake.max_core_radius_over_r = {} (filament strain correction stopped there)",
+                w.capped_cores, self.opts.max_core_radius_over_r
             );
         }
         Ok(summary)
