@@ -336,3 +336,69 @@ fn tree_checked_run_reports_its_fallbacks() {
         "{err}"
     );
 }
+
+/// `--average-revs X` writes `tip_vortex_mean.csv`: per wake age the tip vortex's mean and
+/// scatter over the blades and the last X revolutions' steps, with Landgrebe's trajectory at the
+/// window's mean C_T; that C_T is the mean of history.csv's last X revolutions. At age 0 the tip
+/// node is on the blade tip at every step (no scatter). A window longer than the run exits 2.
+#[test]
+fn hover_writes_the_time_averaged_tip_vortex() {
+    use hhc::aero::wake::landgrebe;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = hover_run_with("2", "30", &["--average-revs", "1"], &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let mean_ct: f64 = stdout
+        .split("mean over the last 1 revolutions: C_T = ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("{stdout}"));
+    let hist = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let ct: Vec<f64> = hist
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+        .collect();
+    let last: f64 = ct[12..].iter().sum::<f64>() / 12.0;
+    assert!(
+        (mean_ct - last).abs() <= 1e-7 * last.abs(),
+        "{mean_ct} vs {last}"
+    );
+    let csv = std::fs::read_to_string(out.join("tip_vortex_mean.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "wake_age_deg,r_over_r,z_over_r,r_std,z_std,samples,landgrebe_r_over_r,landgrebe_z_over_r"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    // The model's default wake is 4 revolutions long: 2 revolutions at 30 deg give 25 ages.
+    assert_eq!(rows.len(), 25);
+    let m: hhc::model::rotor::RotorModel =
+        hhc::model::read_toml(std::path::Path::new(MODEL)).unwrap();
+    let beta = m.flapping.beta0_deg.to_radians();
+    let e = m.hinge_offset_m;
+    let tip_r = (e + (m.radius_m - e) * beta.cos()) / m.radius_m;
+    assert!((rows[0][1] - tip_r).abs() < 1e-6, "{:?}", rows[0]);
+    assert!(rows[0][3] < 1e-6 && rows[0][4] < 1e-6);
+    // Every age present through the window has blades x 12 samples; the youngest ones also
+    // before it (the wake grows one age per step from the impulsive start).
+    assert_eq!(rows[1][5], 4.0 * 12.0);
+    let (sigma, tw) = (m.solidity(), landgrebe::linear_twist_deg(&m));
+    for r in &rows {
+        let a = r[0].to_radians();
+        assert!(
+            (r[6] - landgrebe::r_over_r(mean_ct, a)).abs() < 2e-6,
+            "{r:?}"
+        );
+        assert!((r[7] - landgrebe::z_over_r(mean_ct, sigma, tw, m.blades, a)).abs() < 2e-6);
+        assert!(r[3] >= 0.0 && r[4] >= 0.0);
+    }
+    let bad = hover_run_with("2", "30", &["--average-revs", "3"], &dir.path().join("bad"));
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("average_revs"), "{err}");
+}

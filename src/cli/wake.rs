@@ -50,6 +50,10 @@ pub struct WakeArgs {
     /// Write a .vtp snapshot every this many revolutions.
     #[arg(long)]
     pub vtp_every_revs: Option<f64>,
+    /// Average the tip-vortex trajectory and C_T, C_Q over the last this many revolutions
+    /// (tip_vortex_mean.csv; in hover with Landgrebe's trajectory at the mean C_T).
+    #[arg(long)]
+    pub average_revs: Option<f64>,
     #[command(flatten)]
     pub backend: BackendArg,
 }
@@ -95,6 +99,12 @@ pub fn run(c: WakeCommand) -> anyhow::Result<i32> {
         s.cq,
         out.display()
     );
+    if let (Some((ct, cq)), Some(n)) = (s.mean, cfg.average_revs) {
+        println!(
+            "mean over the last {n} revolutions: C_T = {ct:.8e} (C_T/sigma = {:.4}), C_Q = {cq:.6e}; tip-vortex trajectory in tip_vortex_mean.csv",
+            ct / cfg.model.solidity()
+        );
+    }
     Ok(0)
 }
 
@@ -120,5 +130,6 @@ fn config(model: PathBuf, mode: Mode, a: &WakeArgs) -> anyhow::Result<RunConfig>
         m.control.collective_deg = c;
     }
     RunConfig::new(m, mode, a.revs, a.backend.backend, a.vtp_every_revs)
+        .and_then(|c| c.with_average_revs(a.average_revs))
         .map_err(|e| bad_input(format!("{}: {}", model.display(), e.0)))
 }

@@ -47,9 +47,11 @@
 //! Treecode: [`tree`] (barycentric Lagrange treecode with a bound on the core error);
 //! [`prescribed`] is the prescribed hover wake of its tests and benchmarks.
 //!
-//! Outputs: [`output`] (VTK PolyData, tip-vortex trajectory CSV, disk inflow CSV). Reference
+//! Outputs: [`output`] (VTK PolyData, tip-vortex trajectory CSV, disk inflow CSV) and the time
+//! averages of [`average`] (mean tip-vortex trajectory with Landgrebe's at the mean C_T). Reference
 //! models for verification: [`bemt`] (blade element + uniform momentum inflow), [`landgrebe`].
 
+pub mod average;
 pub mod bemt;
 pub mod blend;
 pub mod coupled;

@@ -749,6 +749,9 @@ pub struct RunSummary {
     pub steps: usize,
     /// Segments in the last evaluation.
     pub segments: usize,
+    /// Mean C_T and C_Q over the averaging window, when one was asked for
+    /// ([`super::study::RunConfig::average_revs`]).
+    pub mean: Option<(f64, f64)>,
 }
 
 impl FreeWake {
@@ -776,6 +779,7 @@ impl FreeWake {
             cq: cq / k,
             steps: n,
             segments: self.last_segments,
+            mean: None,
         })
     }
 }

@@ -2,6 +2,7 @@
 //! output folder; and the small study file (`sweeps/wake_*.toml`, documented in docs/wake.md)
 //! that points at a rotor model and sets the run.
 
+use super::average::TipAverage;
 use super::eval::Evaluator;
 use super::output;
 use super::rotor::{FreeWake, RunSummary};
@@ -50,6 +51,10 @@ pub struct WakeStudy {
     /// Write a `.vtp` snapshot every this many revolutions (the final geometry is always written).
     #[serde(default)]
     pub vtp_every_revs: Option<f64>,
+    /// Average the tip-vortex trajectory and C_T, C_Q over the last this many revolutions
+    /// (`tip_vortex_mean.csv`).
+    #[serde(default)]
+    pub average_revs: Option<f64>,
     /// Wake options; replaces the model's `[wake]` table when present.
     #[serde(default)]
     pub wake: Option<WakeOptions>,
@@ -70,6 +75,9 @@ pub struct RunConfig {
     pub backend: Backend,
     /// Snapshot interval (revolutions).
     pub vtp_every_revs: Option<f64>,
+    /// Averaging window at the end of the run (revolutions, at most `revs`), written to
+    /// `tip_vortex_mean.csv` ([`super::average`]).
+    pub average_revs: Option<f64>,
 }
 
 impl WakeStudy {
@@ -91,6 +99,7 @@ impl WakeStudy {
             model.wake = w;
         }
         RunConfig::new(model, s.mode, s.revs, backend, s.vtp_every_revs)
+            .and_then(|c| c.with_average_revs(s.average_revs))
             .map_err(|e| InputError(format!("{}: {}", path.display(), e.0)))
     }
 }
@@ -130,7 +139,22 @@ impl RunConfig {
             revs,
             backend,
             vtp_every_revs,
+            average_revs: None,
         })
+    }
+
+    /// Set the averaging window (revolutions, in (0, revs]).
+    pub fn with_average_revs(mut self, average_revs: Option<f64>) -> Result<Self, InputError> {
+        if let Some(a) = average_revs {
+            if !(a.is_finite() && a > 0.0 && a <= self.revs) {
+                return Err(InputError(format!(
+                    "average_revs = {a} must be in (0, revs = {}]",
+                    self.revs
+                )));
+            }
+        }
+        self.average_revs = average_revs;
+        Ok(self)
     }
 
     /// The evaluator the options ask for.
@@ -167,7 +191,14 @@ impl RunConfig {
         let start = clock;
         let per_rev_steps = (per_rev.round() as usize).max(1);
         let mut clipped_before = 0usize;
-        let summary = w.run_revs(self.revs, |w| {
+        let window = self
+            .average_revs
+            .map(|a| ((a * per_rev).round() as u64).clamp(1, total));
+        let mut avg = TipAverage::new();
+        let mut summary = w.run_revs(self.revs, |w| {
+            if window.is_some_and(|n| w.steps as u64 + n > total) {
+                avg.add(w);
+            }
             let step_s = clock.elapsed().as_secs_f64();
             clock = std::time::Instant::now();
             history.push([
@@ -212,6 +243,14 @@ impl RunConfig {
         output::write_vtp(&w, &out.join("wake.vtp"))?;
         output::write_tip_csv(&w, &out.join("tip_vortex.csv"))?;
         output::write_disk_csv(&w, &out.join("disk_inflow.csv"), 20, 36)?;
+        if window.is_some() {
+            avg.write_csv(
+                &w,
+                self.mode == Mode::Hover,
+                &out.join("tip_vortex_mean.csv"),
+            )?;
+            summary.mean = Some((avg.ct(), avg.cq()));
+        }
         write_atomic(out.join("history.csv"), |o| {
             writeln!(
                 o,

@@ -35,6 +35,7 @@
 //!   them: an external check of the free-wake thrust, where `wake_momentum_hover` compares with
 //!   another model (the measured thrust of this untwisted rotor is about 0.7 of uniform BEMT).
 
+use super::average::TipAverage;
 use super::eval::Evaluator;
 use super::landgrebe;
 use super::rotor::FreeWake;
@@ -170,46 +171,51 @@ pub fn averaged_hover(
 ) -> anyhow::Result<HoverAverage> {
     w.run_revs(settle, |_| {})?;
     let per_block = (720.0 / w.opts.dpsi_deg).round() as usize;
-    let mut blocks: Vec<Vec<(f64, f64)>> = Vec::new();
-    let (mut ct, mut k, mut i) = (0.0, 0.0, 0usize);
+    let mut blocks: Vec<TipAverage> = Vec::new();
+    let mut i = 0usize;
     w.run_revs(avg, |w| {
-        if i % per_block == 0 {
-            blocks.push(vec![(0.0, 0.0); ages_deg.len()]);
+        if i.is_multiple_of(per_block) {
+            blocks.push(TipAverage::new());
         }
-        let b = blocks.last_mut().expect("block");
-        for (q, &a) in ages_deg.iter().enumerate() {
-            let (r, z) = tip_at(w, a);
-            b[q].0 += r / per_block as f64;
-            b[q].1 += z / per_block as f64;
-        }
-        ct += w.loads.ct;
-        k += 1.0;
+        blocks.last_mut().expect("block").add(w);
         i += 1;
     })?;
+    let steps: usize = blocks.iter().map(TipAverage::steps).sum();
+    let ct = blocks
+        .iter()
+        .map(|b| b.ct() * b.steps() as f64)
+        .sum::<f64>()
+        / steps.max(1) as f64;
     // Only whole blocks enter the statistics.
-    if i % per_block != 0 && blocks.len() > 1 {
+    if !i.is_multiple_of(per_block) && blocks.len() > 1 {
         blocks.pop();
     }
+    let d = w.opts.dpsi_deg;
+    let means: Vec<Vec<(f64, f64)>> = blocks
+        .iter()
+        .map(|b| {
+            ages_deg
+                .iter()
+                .map(|&a| b.mean_at(a, d).unwrap_or((f64::NAN, f64::NAN)))
+                .collect()
+        })
+        .collect();
     let nbk = blocks.len() as f64;
     let mut tip = vec![(0.0, 0.0); ages_deg.len()];
     let mut sem = vec![(0.0, 0.0); ages_deg.len()];
     for q in 0..ages_deg.len() {
         let (mr, mz) = (
-            blocks.iter().map(|b| b[q].0).sum::<f64>() / nbk,
-            blocks.iter().map(|b| b[q].1).sum::<f64>() / nbk,
+            means.iter().map(|b| b[q].0).sum::<f64>() / nbk,
+            means.iter().map(|b| b[q].1).sum::<f64>() / nbk,
         );
         tip[q] = (mr, mz);
         if nbk > 1.0 {
-            let vr = blocks.iter().map(|b| (b[q].0 - mr).powi(2)).sum::<f64>() / (nbk - 1.0);
-            let vz = blocks.iter().map(|b| (b[q].1 - mz).powi(2)).sum::<f64>() / (nbk - 1.0);
+            let vr = means.iter().map(|b| (b[q].0 - mr).powi(2)).sum::<f64>() / (nbk - 1.0);
+            let vz = means.iter().map(|b| (b[q].1 - mz).powi(2)).sum::<f64>() / (nbk - 1.0);
             sem[q] = ((vr / nbk).sqrt(), (vz / nbk).sqrt());
         }
     }
-    Ok(HoverAverage {
-        ct: ct / k,
-        tip,
-        sem,
-    })
+    Ok(HoverAverage { ct, tip, sem })
 }
 
 fn landgrebe_case(dpsi: f64) -> anyhow::Result<Vec<Check>> {
