@@ -216,3 +216,37 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "done\n");
     }
 }
+
+/// Peak resident set size of this process (bytes), from `VmHWM` in /proc/self/status (Linux);
+/// None where that is not available.
+pub fn peak_rss_bytes() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+#[cfg(test)]
+mod rss_tests {
+    /// With 64 MiB allocated and touched, the peak resident size is at least that (in bytes: a
+    /// value left in KiB would be 1024 times too small), and not above the machine's memory.
+    #[test]
+    fn peak_rss_sees_a_touched_allocation() {
+        if super::peak_rss_bytes().is_none() {
+            println!("SKIPPED: no /proc/self/status");
+            return;
+        }
+        let n = 64 << 20;
+        let v: Vec<u8> = (0..n).map(|i| (i % 251) as u8).collect();
+        let peak = super::peak_rss_bytes().unwrap();
+        assert!(peak >= n as u64, "{peak}");
+        let total_kib: u64 = std::fs::read_to_string("/proc/meminfo")
+            .unwrap()
+            .lines()
+            .find(|l| l.starts_with("MemTotal:"))
+            .and_then(|l| l.split_whitespace().nth(1)?.parse().ok())
+            .unwrap();
+        assert!(peak <= total_kib * 1024, "{peak}");
+        assert_eq!(v[n - 1], ((n - 1) % 251) as u8);
+    }
+}

@@ -277,6 +277,13 @@ impl RunConfig {
                 w.clipped, self.opts.max_induced_over_tip_speed
             );
         }
+        if let Some(b) = crate::io::peak_rss_bytes() {
+            eprintln!(
+                "peak resident memory {:.1} MiB ({} segments in the last evaluation)",
+                b as f64 / (1u64 << 20) as f64,
+                w.last_segments
+            );
+        }
         if w.capped_cores > 0 {
             eprintln!(
                 "warning: {} core radii reached wake.max_core_radius_over_r = {} (filament strain correction stopped there)",
