@@ -520,3 +520,73 @@ fn core_radius_cap_bounds_the_cores() {
         assert!(e.contains("wake.max_core_radius_over_r"), "{e}");
     }
 }
+
+/// `blade_symmetry`: every blade's wake stays the rotation of blade 0's (to rounding), and over
+/// the first revolution, before rounding-seeded asymmetry has grown, the symmetric run (velocity
+/// at blade 0's points only) marches the same wake and thrust as the full run (f64 sums). Forward
+/// flight and cyclic pitch are refused by field name.
+#[test]
+fn blade_symmetry_marches_the_full_wake_of_a_symmetric_hover() {
+    let m = verify::uh60a().unwrap();
+    let opts = WakeOptions {
+        dpsi_deg: 15.0,
+        trailers: 6,
+        revs: 1.0,
+        far_wake_revs: 1.0,
+        initial: hhc::model::rotor::WakeInitial::Prescribed,
+        ..WakeOptions::default()
+    };
+    let run = |sym: bool| {
+        let o = WakeOptions {
+            blade_symmetry: sym,
+            ..opts.clone()
+        };
+        let mut w = FreeWake::new(&m, &o, Evaluator::DirectF64).unwrap();
+        let s = w.run_revs(1.0, |_| {}).unwrap();
+        (w, s.ct)
+    };
+    let (full, ct_full) = run(false);
+    let (sym, ct_sym) = run(true);
+    let big_r = m.radius_m;
+    let nt = opts.trailers;
+    let na = sym.lattice.n_age;
+    let mut asym = 0.0f64;
+    let mut diff = 0.0f64;
+    for b in 0..m.blades {
+        let a = 2.0 * std::f64::consts::PI * b as f64 / m.blades as f64;
+        let (s_, c_) = a.sin_cos();
+        for i in 0..nt * na {
+            let p0 = sym.lattice.pos[i];
+            let pb = sym.lattice.pos[b * nt * na + i];
+            let r = [c_ * p0[0] - s_ * p0[1], s_ * p0[0] + c_ * p0[1], p0[2]];
+            for c in 0..3 {
+                asym = asym.max((pb[c] - r[c]).abs() / big_r);
+                diff = diff.max((full.lattice.pos[b * nt * na + i][c] - pb[c]).abs() / big_r);
+            }
+        }
+    }
+    assert!(asym < 1e-12, "symmetric run not symmetric: {asym}");
+    assert!(
+        diff < 1e-6,
+        "symmetric vs full run after one revolution: {diff} R"
+    );
+    assert!(
+        ((ct_sym - ct_full) / ct_full).abs() < 1e-6,
+        "{ct_sym} vs {ct_full}"
+    );
+    // Refusals.
+    let mut fwd = m.clone();
+    fwd.flight.speed_m_s = 40.0;
+    let mut cyc = m.clone();
+    cyc.control.cyclic_sin_deg = -2.0;
+    let o = WakeOptions {
+        blade_symmetry: true,
+        ..opts.clone()
+    };
+    for bad in [fwd, cyc] {
+        match FreeWake::new(&bad, &o, Evaluator::DirectF64) {
+            Err(e) => assert!(e.to_string().contains("wake.blade_symmetry"), "{e}"),
+            Ok(_) => panic!("blade symmetry accepted on a non-axisymmetric rotor"),
+        }
+    }
+}

@@ -54,6 +54,10 @@ pub struct WakeArgs {
     /// (tip_vortex_mean.csv; in hover with Landgrebe's trajectory at the mean C_T).
     #[arg(long)]
     pub average_revs: Option<f64>,
+    /// Hover: keep the wake blade-symmetric and evaluate blade 0's points only (sets
+    /// wake.blade_symmetry = true).
+    #[arg(long)]
+    pub blade_symmetry: bool,
     #[command(flatten)]
     pub backend: BackendArg,
 }
@@ -125,6 +129,9 @@ fn config(model: PathBuf, mode: Mode, a: &WakeArgs) -> anyhow::Result<RunConfig>
     }
     if let Some(s) = a.scheme {
         w.scheme = s;
+    }
+    if a.blade_symmetry {
+        w.blade_symmetry = true;
     }
     if let Some(c) = a.collective_deg {
         m.control.collective_deg = c;

@@ -212,6 +212,9 @@ pub struct WakeOptions {
     /// its core without bound (25.6 m was seen on an 8.2 m rotor); a core larger than a fraction
     /// of the rotor radius is no longer a vortex core.
     pub max_core_radius_over_r: f64,
+    /// Hover only: keep the wake N_b-fold symmetric (every blade's wake the rotation of blade
+    /// 0's) and evaluate the velocity at blade 0's points only (`aero::wake::symmetry`).
+    pub blade_symmetry: bool,
 }
 
 impl Default for WakeOptions {
@@ -240,6 +243,7 @@ impl Default for WakeOptions {
             cd0: 0.008,
             peters_he_blend: 0.0,
             max_core_radius_over_r: 0.25,
+            blade_symmetry: false,
         }
     }
 }

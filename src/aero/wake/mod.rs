@@ -38,6 +38,9 @@
 //! (at least 10) stops the run with [`WakeError::Diverged`], non-finite velocities with an error,
 //! and the wake length is fixed.
 //!
+//! **Blade symmetry** (optional, hover, [`symmetry`]): every blade's wake kept the rotation of
+//! blade 0's, velocities evaluated at blade 0's points only (a periodic sector).
+//!
 //! **Near-field blend** (optional, [`blend`]): the lifting line's inflow can be blended with
 //! Peters-He finite-state inflow driven by the same loads (`peters_he_blend`).
 //!
@@ -66,6 +69,7 @@ pub mod polar;
 pub mod prescribed;
 pub mod rotor;
 pub mod study;
+pub mod symmetry;
 pub mod tree;
 pub mod verify;
 

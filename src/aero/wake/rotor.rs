@@ -5,6 +5,7 @@ use super::blend::NearFieldBlend;
 use super::eval::Evaluator;
 use super::march::{Lattice, WakeScheme};
 use super::polar::{LinearPolar, SectionPolar, TablePolar};
+use super::symmetry::rot_z;
 use super::WakeError;
 use crate::aero::airfoil::AirfoilTable;
 use crate::aero::AeroError;
@@ -230,6 +231,7 @@ impl FreeWake {
             blend: None,
             span,
         };
+        w.check_blade_symmetry()?;
         w.blend = NearFieldBlend::new(model, opts.peters_he_blend, &w.span.colloc_r)?;
         let roots = w.roots(0.0);
         w.lattice = Lattice::new(n_age, &roots);
@@ -541,6 +543,9 @@ impl FreeWake {
         };
         self.update_loads(psi_loads, self.opts.relax);
         self.advance_blend(psi_loads)?;
+        if self.opts.blade_symmetry {
+            self.copy_blade0();
+        }
         Ok(())
     }
 
@@ -576,14 +581,16 @@ impl FreeWake {
         let seg = self.segments(pos, count);
         self.last_segments = seg.len();
         let free = count.min(self.n_free + 1);
+        // With blade symmetry only blade 0's points are evaluated (super::symmetry).
+        let ne = self.evaluated_blades();
         let mut pts = Points::default();
-        for f in 0..nb * nt {
+        for f in 0..ne * nt {
             for j in 0..free {
                 pts.push(pos[f * na + j]);
             }
         }
         let colloc = self.colloc_points(psi);
-        for p in &colloc {
+        for p in &colloc[..ne * np] {
             pts.push(*p);
         }
         let ev = self.eval.induce_reporting(&seg, &pts, self.opts.core)?;
@@ -604,6 +611,14 @@ impl FreeWake {
         let mut q = 0;
         let mut clipped_now = 0usize;
         for f in 0..nb * nt {
+            if f >= ne * nt {
+                // Blade symmetry: the rotated velocity of blade 0's node.
+                let a = self.blade_angle(f / nt);
+                for j in 0..free {
+                    out[f * na + j] = rot_z(a, out[(f % nt) * na + j]);
+                }
+                continue;
+            }
             for j in 0..free {
                 let mut vi = v[q];
                 q += 1;
@@ -654,7 +669,7 @@ impl FreeWake {
         // An occasional clip is a vortex passing a node at a fraction of its core; clipping more
         // than 1 % of the nodes in one evaluation (at least 10) means the wake has diverged, and
         // the run stops with that cause instead of marching a bounded but meaningless wake.
-        let nodes = nb * nt * free;
+        let nodes = ne * nt * free;
         if clipped_now >= 10 && clipped_now * 100 > nodes {
             return Err(WakeError::Diverged(format!(
                 "at step {}: {clipped_now} of {nodes} node velocities exceeded the guard {} x Omega R (wake.max_induced_over_tip_speed); try a coarser step, fewer trailers, or another wake.circulation / wake.rollup_age_deg",
@@ -662,7 +677,13 @@ impl FreeWake {
                 self.opts.max_induced_over_tip_speed
             )));
         }
-        self.colloc_vel = v[q..q + nb * np].to_vec();
+        self.colloc_vel = v[q..q + ne * np].to_vec();
+        for b in ne..nb {
+            let a = self.blade_angle(b);
+            for k in 0..np {
+                self.colloc_vel.push(rot_z(a, self.colloc_vel[k]));
+            }
+        }
         Ok(out)
     }
 

@@ -28,6 +28,10 @@
 //!   tip loss as context (`ct_bemt_tip_loss`, `ct_ratio_tip_loss`: the free wake has tip loss
 //!   physically, the reference of the check has none). `fast: false`, as is
 //!   `wake_momentum_hover_coarse` (8 trailers, 10 deg).
+//! - `wake_landgrebe_hover_symmetric`, `wake_momentum_hover_symmetric`: the 5 deg cases with
+//!   `blade_symmetry = true` ([`super::symmetry`]: every blade's wake the rotation of blade 0's),
+//!   which removes the blade-to-blade disorder that the full wake develops after about one
+//!   revolution (docs/wake.md, fifth session) and raises the hover thrust by 5-10 %.
 //! - `wake_caradonna_tung_hover`: the Caradonna-Tung model rotor (NASA TM-81232, 1981;
 //!   sweeps/examples/caradonna_tung_hover.toml: two untwisted NACA 0012 blades, 8 deg, 1250 rpm)
 //!   against its *measured* C_T = 0.00459, tolerance 5 % (5 deg, 12 trailers, airfoil tables,
@@ -58,6 +62,12 @@ pub fn cases() -> Vec<Case> {
             run: || landgrebe_case(5.0),
         },
         Case {
+            name: "wake_landgrebe_hover_symmetric",
+            description: "UH-60A hover tip vortex vs Landgrebe (5 deg, 8 trailers, blade symmetry)",
+            fast: false,
+            run: || landgrebe_case_opts(5.0, evaluator()?, true),
+        },
+        Case {
             name: "wake_landgrebe_hover_fine",
             description: "UH-60A hover tip vortex vs Landgrebe (2.5 deg, 8 trailers, treecode)",
             fast: false,
@@ -86,6 +96,12 @@ pub fn cases() -> Vec<Case> {
             description: "free-wake hover C_T vs BEMT with uniform inflow (5 deg)",
             fast: false,
             run: || momentum_case(5.0, 12),
+        },
+        Case {
+            name: "wake_momentum_hover_symmetric",
+            description: "free-wake hover C_T vs BEMT with uniform inflow (5 deg, blade symmetry)",
+            fast: false,
+            run: || momentum_case_opts(5.0, 12, true),
         },
         Case {
             name: "wake_momentum_hover_coarse",
@@ -223,8 +239,16 @@ fn landgrebe_case(dpsi: f64) -> anyhow::Result<Vec<Check>> {
 }
 
 fn landgrebe_case_with(dpsi: f64, eval: Evaluator) -> anyhow::Result<Vec<Check>> {
+    landgrebe_case_opts(dpsi, eval, false)
+}
+
+fn landgrebe_case_opts(dpsi: f64, eval: Evaluator, symmetric: bool) -> anyhow::Result<Vec<Check>> {
     let m = uh60a()?;
-    let mut w = FreeWake::new(&m, &hover_options(dpsi, 8), eval)?;
+    let opts = WakeOptions {
+        blade_symmetry: symmetric,
+        ..hover_options(dpsi, 8)
+    };
+    let mut w = FreeWake::new(&m, &opts, eval)?;
     let ages = [90.0, 360.0, 720.0];
     let h = averaged_hover(&mut w, SETTLE_REVS, AVERAGE_REVS, &ages)?;
     let ct = h.ct;
@@ -263,8 +287,15 @@ fn landgrebe_case_with(dpsi: f64, eval: Evaluator) -> anyhow::Result<Vec<Check>>
 }
 
 fn momentum_case(dpsi: f64, trailers: usize) -> anyhow::Result<Vec<Check>> {
+    momentum_case_opts(dpsi, trailers, false)
+}
+
+fn momentum_case_opts(dpsi: f64, trailers: usize, symmetric: bool) -> anyhow::Result<Vec<Check>> {
     let m = uh60a()?;
-    let opts = hover_options(dpsi, trailers);
+    let opts = WakeOptions {
+        blade_symmetry: symmetric,
+        ..hover_options(dpsi, trailers)
+    };
     let mut w = FreeWake::new(&m, &opts, evaluator()?)?;
     let ct = averaged_hover(&mut w, SETTLE_REVS, AVERAGE_REVS, &[])?.ct;
     // Same polar as the wake (the hover cases use the linear polar).
