@@ -54,6 +54,7 @@ fn main() -> anyhow::Result<()> {
             "rollup" => o.rollup_age_deg = v.parse()?,
             "shed" => o.shed = v.parse()?,
             "sym" => o.blade_symmetry = v.parse()?,
+            "rollpeak" => o.rollup_peak_max_r_over_r = v.parse()?,
             "polar" => {
                 o.polar = if v == "table" {
                     WakePolar::Table

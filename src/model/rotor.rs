@@ -194,6 +194,11 @@ pub struct WakeOptions {
     /// ch. 10); rolled up at the blade, the concentrated tip vortex sits next to ever narrower
     /// tip panels as the span is refined and the thrust does not converge (docs/wake.md).
     pub rollup_age_deg: f64,
+    /// The circulation peak where the roll-up starts is searched among the panels whose
+    /// collocation point lies at r/R <= this (default 1: all panels, the global maximum). Below
+    /// 1 it excludes a tip spike of the span loading: the tip vortex then collects all the trailed
+    /// vorticity outboard of the inboard peak, of both signs, and carries that peak (docs/wake.md).
+    pub rollup_peak_max_r_over_r: f64,
     /// Bound-circulation solution: "implicit" (default) or "explicit".
     pub circulation: WakeCirculation,
     /// Far-wake motion: "last-node" (default), "axial" or "momentum".
@@ -236,6 +241,7 @@ impl Default for WakeOptions {
             polar: WakePolar::Table,
             initial: WakeInitial::Impulsive,
             rollup_age_deg: 30.0,
+            rollup_peak_max_r_over_r: 1.0,
             circulation: WakeCirculation::Implicit,
             far_wake_motion: WakeFarMotion::LastNode,
             self_induction: WakeSelfInduction::Segments,
@@ -317,6 +323,15 @@ impl WakeOptions {
             return bad(
                 "peters_he_blend",
                 format!("{} must be in [0, 1]", self.peters_he_blend),
+            );
+        }
+        if !(self.rollup_peak_max_r_over_r.is_finite()
+            && self.rollup_peak_max_r_over_r > 0.0
+            && self.rollup_peak_max_r_over_r <= 1.0)
+        {
+            return bad(
+                "rollup_peak_max_r_over_r",
+                format!("{} must be in (0, 1]", self.rollup_peak_max_r_over_r),
             );
         }
         if !(self.max_core_radius_over_r.is_finite()

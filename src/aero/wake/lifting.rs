@@ -60,9 +60,11 @@ struct Panel {
     dr: f64,
 }
 
-/// Rolled-up ring strengths: outboard of the peak, the peak. Returns (rings, index of the peak).
-pub(super) fn roll_up(g: &[f64]) -> (Vec<f64>, usize) {
-    let kmax = (0..g.len())
+/// Rolled-up ring strengths: outboard of the peak, the peak; the peak is searched among the first
+/// `search` panels from the root (all of them when `search >= g.len()`; at least the first).
+/// Returns (rings, index of the peak).
+pub(super) fn roll_up(g: &[f64], search: usize) -> (Vec<f64>, usize) {
+    let kmax = (0..search.clamp(1, g.len().max(1)).min(g.len()))
         .max_by(|&x, &y| g[x].abs().total_cmp(&g[y].abs()))
         .unwrap_or(0);
     let r = (0..g.len())
@@ -208,7 +210,7 @@ impl FreeWake {
             let wake_weight = blend.map_or(1.0, |bl| 1.0 - bl.weight);
             let rings_of = |g: &[f64]| -> (Vec<f64>, Option<usize>) {
                 if rolled_at_blade {
-                    let (r, k) = roll_up(g);
+                    let (r, k) = roll_up(g, self.rollup_panels);
                     (r, Some(k))
                 } else {
                     (g.to_vec(), None)
@@ -313,7 +315,7 @@ impl FreeWake {
                 };
             }
             // Roll-up: rings outboard of the peak carry the peak.
-            let (r, _) = roll_up(&gb);
+            let (r, _) = roll_up(&gb, self.rollup_panels);
             self.gamma[b * np..(b + 1) * np].copy_from_slice(&r);
         }
         let rho = m.atmosphere.density_kg_m3;
@@ -348,6 +350,48 @@ mod tests {
             ..WakeOptions::default()
         };
         FreeWake::new(&m, &opts, Evaluator::DirectF64).unwrap()
+    }
+
+    /// Roll-up of a dual-peak span loading (inboard plateau, dip, tip spike): searched over
+    /// every panel the peak is the spike and only the tip trailer is rolled up; with the search
+    /// limited inboard of the spike the rings outboard of the inboard peak all carry it, so the
+    /// tip filament carries the inboard peak and the trailers between (both signs) are merged
+    /// into it (their strengths, ring differences, are zero). The wake's panel count for the
+    /// limit follows the collocation radii.
+    #[test]
+    fn roll_up_peak_search_limit_merges_a_tip_spike() {
+        let g = [8.0, 14.0, 18.0, 17.0, 11.0, 30.0];
+        let (r, k) = roll_up(&g, g.len());
+        assert_eq!((r.as_slice(), k), (&g[..], 5));
+        let (r, k) = roll_up(&g, 5);
+        assert_eq!(k, 2);
+        assert_eq!(r, vec![8.0, 14.0, 18.0, 18.0, 18.0, 18.0]);
+        let trailed: Vec<f64> = (0..=r.len())
+            .map(|m| {
+                let inner = if m == 0 { 0.0 } else { r[m - 1] };
+                let outer = r.get(m).copied().unwrap_or(0.0);
+                inner - outer
+            })
+            .collect();
+        assert_eq!(trailed, vec![-8.0, -6.0, -4.0, 0.0, 0.0, 0.0, 18.0]);
+        assert_eq!(roll_up(&g, 0).1, 0);
+        let mut w = wake(WakeCirculation::Implicit, 8, 1);
+        assert_eq!(w.rollup_panels, 7);
+        let m = w.model.clone();
+        let opts = WakeOptions {
+            rollup_peak_max_r_over_r: 0.95,
+            ..w.opts.clone()
+        };
+        w = FreeWake::new(&m, &opts, Evaluator::DirectF64).unwrap();
+        let inside = w.span.colloc_r.iter().filter(|&&r| r <= 0.95).count();
+        assert_eq!(w.rollup_panels, inside);
+        assert!(inside < 7);
+        let bad = WakeOptions {
+            rollup_peak_max_r_over_r: 1.5,
+            ..opts
+        };
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("wake.rollup_peak_max_r_over_r"), "{e}");
     }
 
     /// With `relax = 1` the solved circulation is the lifting-line fixed point of the *full*
