@@ -68,6 +68,7 @@ pub mod output;
 pub mod polar;
 pub mod prescribed;
 pub mod rotor;
+pub mod run;
 pub mod study;
 pub mod symmetry;
 pub mod tree;

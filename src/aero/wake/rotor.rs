@@ -499,7 +499,7 @@ impl FreeWake {
     /// Filament-strain correction r_c *= sqrt(l_old / l_new) (volume of the core conserved;
     /// Bhagwat & Leishman 2002), at most [`FreeWake::max_core_m`] (counted in
     /// [`FreeWake::capped_cores`]), then store the new lengths.
-    pub(super) fn strain(&mut self) {
+    fn strain(&mut self) {
         let na = self.n_age;
         let count = self.lattice.count;
         let cap = self.max_core_m();
@@ -765,51 +765,5 @@ impl FreeWake {
     /// The core model in use.
     pub fn core_model(&self) -> CoreModel {
         self.opts.core
-    }
-}
-
-/// Result of a run of whole revolutions.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunSummary {
-    /// C_T averaged over the last revolution.
-    pub ct: f64,
-    /// C_Q averaged over the last revolution.
-    pub cq: f64,
-    /// Steps taken.
-    pub steps: usize,
-    /// Segments in the last evaluation.
-    pub segments: usize,
-    /// Mean C_T and C_Q over the averaging window, when one was asked for
-    /// ([`super::study::RunConfig::average_revs`]).
-    pub mean: Option<(f64, f64)>,
-}
-
-impl FreeWake {
-    /// Run `revs` revolutions; `on_step` sees the wake after every step.
-    pub fn run_revs(
-        &mut self,
-        revs: f64,
-        mut on_step: impl FnMut(&FreeWake),
-    ) -> Result<RunSummary, WakeError> {
-        let per_rev = (360.0 / self.opts.dpsi_deg).round() as usize;
-        let n = (revs * 360.0 / self.opts.dpsi_deg).round() as usize;
-        let (mut ct, mut cq, mut k) = (0.0, 0.0, 0usize);
-        for i in 0..n {
-            self.step()?;
-            if i + per_rev >= n {
-                ct += self.loads.ct;
-                cq += self.loads.cq;
-                k += 1;
-            }
-            on_step(self);
-        }
-        let k = k.max(1) as f64;
-        Ok(RunSummary {
-            ct: ct / k,
-            cq: cq / k,
-            steps: n,
-            segments: self.last_segments,
-            mean: None,
-        })
     }
 }

@@ -5,7 +5,8 @@
 use super::average::TipAverage;
 use super::eval::Evaluator;
 use super::output;
-use super::rotor::{FreeWake, RunSummary};
+use super::rotor::FreeWake;
+use super::run::RunSummary;
 use crate::compute::Backend;
 use crate::error::InputError;
 use crate::io::write_atomic;
