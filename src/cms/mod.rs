@@ -6,7 +6,7 @@
 //!
 //! - [`sparse`]: CSC storage and the sparse Cholesky factorization (faer).
 //! - [`lanczos`]: shift-invert block Lanczos for the lowest modes (free structures included).
-//! - [`reduce`]: Guyan, Craig-Bampton and Herting transformations.
+//! - [`reduce`](mod@reduce): Guyan, Craig-Bampton and Herting transformations.
 //! - [`shell`]: the 4-node flat shell (MITC4 bending/shear, incompatible-mode membrane, drilling).
 //! - [`boxbeam`]: the thesis's 10 m hollow box beam, rigid end cap, corner supports.
 //! - [`newmark`]: average-acceleration Newmark on sparse or dense models.

@@ -15,7 +15,7 @@
 //!   shifted with the sources to the box centre before the f32 conversion.
 //! - *Far field*: the vector potential `A(p) = 1/(4 pi) sum_j Gamma_j int_j dl/|p - x|` is
 //!   interpolated in `x` on a Chebyshev grid of degree `n` per direction in the cell's box
-//!   ([`cheb`]), so a cell acts as `(n + 1)^3` proxy point vortices `A_k` at `y_k`, and
+//!   (`cheb.rs`), so a cell acts as `(n + 1)^3` proxy point vortices `A_k` at `y_k`, and
 //!   `v = curl A = 1/(4 pi) sum_k A_k x (p - y_k)/|p - y_k|^3` (the singular law), summed in f32
 //!   SIMD over the 32 targets of a leaf. Only cells with more than `(n + 1)^3 / 2.5` segments get
 //!   proxies (a proxy costs about 0.4 of a segment); smaller accepted cells are summed directly.
