@@ -16,6 +16,7 @@
 //! - [`verify`]: the verification table (`hhc verify`).
 //! - [`io`]: atomic output files, numeric CSV, Matrix Market.
 //! - [`model`]: input data types (TOML) shared by the physics modules.
+//! - [`report`]: plots (SVG line charts).
 //! - [`error`]: the error kinds the binary maps to exit codes.
 
 pub mod aero;
@@ -25,5 +26,6 @@ pub mod control;
 pub mod error;
 pub mod io;
 pub mod model;
+pub mod report;
 pub mod structure;
 pub mod verify;

@@ -397,6 +397,13 @@ fn hover_writes_the_time_averaged_tip_vortex() {
         assert!((r[7] - landgrebe::z_over_r(mean_ct, sigma, tw, m.blades, a)).abs() < 2e-6);
         assert!(r[3] >= 0.0 && r[4] >= 0.0);
     }
+    // The plots: r/R and z/R panels, each with the mean and Landgrebe's (dashed) line; C_T history.
+    let svg = std::fs::read_to_string(out.join("tip_vortex_mean.svg")).unwrap();
+    assert!(svg.starts_with("<svg ") && svg.ends_with("</svg>\n"));
+    assert_eq!(svg.matches("<polyline").count(), 4, "{svg}");
+    assert_eq!(svg.matches("Landgrebe at mean C_T").count(), 2);
+    let hist_svg = std::fs::read_to_string(out.join("history.svg")).unwrap();
+    assert_eq!(hist_svg.matches("<polyline").count(), 1);
     let bad = hover_run_with("2", "30", &["--average-revs", "3"], &dir.path().join("bad"));
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);

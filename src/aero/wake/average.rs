@@ -12,6 +12,7 @@
 use super::landgrebe;
 use super::rotor::FreeWake;
 use crate::io::write_atomic;
+use crate::report::svg::{Panel, Series};
 use std::path::Path;
 
 /// Running sums of the tip-vortex position per wake age and of C_T, C_Q.
@@ -97,6 +98,60 @@ impl TipAverage {
         }
         let var = |s2: f64, m: f64| ((s2 / n - m * m) * n / (n - 1.0)).max(0.0).sqrt();
         Some((var(self.sum[j][2], mr), var(self.sum[j][3], mz)))
+    }
+
+    /// Two panels (r/R and z/R of the tip vortex against wake age), the window's mean and, in
+    /// hover, Landgrebe's trajectory at the window's mean C_T (dashed).
+    pub fn panels(&self, w: &FreeWake, hover: bool) -> Vec<Panel> {
+        let m = &w.model;
+        let ct = self.ct();
+        let (sigma, tw) = (m.solidity(), landgrebe::linear_twist_deg(m));
+        let d = w.opts.dpsi_deg;
+        let ages: Vec<f64> = (0..self.ages()).map(|j| j as f64 * d).collect();
+        let mean: Vec<(f64, f64)> = (0..self.ages())
+            .map(|j| self.mean(j).unwrap_or((f64::NAN, f64::NAN)))
+            .collect();
+        let title = format!(
+            "tip vortex, mean over {} steps x {} blades (C_T = {ct:.5})",
+            self.steps, m.blades
+        );
+        let mut out = Vec::new();
+        for (q, label) in [(0usize, "r/R"), (1, "z/R")] {
+            let mut series = vec![Series {
+                label: "free wake (mean)".into(),
+                points: ages
+                    .iter()
+                    .zip(&mean)
+                    .map(|(&a, v)| (a, if q == 0 { v.0 } else { v.1 }))
+                    .collect(),
+                dashed: false,
+            }];
+            if hover {
+                series.push(Series {
+                    label: "Landgrebe at mean C_T".into(),
+                    points: ages
+                        .iter()
+                        .map(|&a| {
+                            let z = a.to_radians();
+                            let v = if q == 0 {
+                                landgrebe::r_over_r(ct, z)
+                            } else {
+                                landgrebe::z_over_r(ct, sigma, tw, m.blades, z)
+                            };
+                            (a, v)
+                        })
+                        .collect(),
+                    dashed: true,
+                });
+            }
+            out.push(Panel {
+                title: if q == 0 { title.clone() } else { String::new() },
+                x_label: "wake age (deg)".into(),
+                y_label: label.into(),
+                series,
+            });
+        }
+        out
     }
 
     /// Write `wake_age_deg,r_over_r,z_over_r,r_std,z_std,samples` per age; in hover also

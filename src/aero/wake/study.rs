@@ -245,11 +245,9 @@ impl RunConfig {
         output::write_tip_csv(&w, &out.join("tip_vortex.csv"))?;
         output::write_disk_csv(&w, &out.join("disk_inflow.csv"), 20, 36)?;
         if window.is_some() {
-            avg.write_csv(
-                &w,
-                self.mode == Mode::Hover,
-                &out.join("tip_vortex_mean.csv"),
-            )?;
+            let hover = self.mode == Mode::Hover;
+            avg.write_csv(&w, hover, &out.join("tip_vortex_mean.csv"))?;
+            crate::report::svg::write(&avg.panels(&w, hover), &out.join("tip_vortex_mean.svg"))?;
             summary.mean = Some((avg.ct(), avg.cq()));
         }
         write_atomic(out.join("history.csv"), |o| {
@@ -266,6 +264,17 @@ impl RunConfig {
             }
             Ok(())
         })?;
+        let ct_plot = crate::report::svg::Panel {
+            title: format!("thrust coefficient per step ({} steps)", history.len()),
+            x_label: "revolutions".into(),
+            y_label: "C_T".into(),
+            series: vec![crate::report::svg::Series {
+                label: "free wake".into(),
+                points: history.iter().map(|h| (h[0] / per_rev, h[2])).collect(),
+                dashed: false,
+            }],
+        };
+        crate::report::svg::write(&[ct_plot], &out.join("history.svg"))?;
         if self.opts.velocity == crate::model::rotor::WakeVelocity::TreeChecked {
             eprintln!(
                 "tree-checked: {} of {} velocity evaluations exceeded the tolerance at the sampled targets and were redone with the core bound",

@@ -1,0 +1,8 @@
+//! Plots of run results (DESIGN.md: `report/`).
+//!
+//! [`svg`]: line charts written as SVG text — panels stacked vertically, each with axes, "nice"
+//! ticks, labelled series (solid or dashed) and a legend. SVG is written directly: its text is
+//! laid out by the viewer, so no font has to be shipped (the plotting crates lay out text
+//! themselves and need a font file at run time).
+
+pub mod svg;

@@ -1,0 +1,276 @@
+//! Line charts as SVG (module docs in [`super`]).
+//!
+//! Layout: a figure `WIDTH` px wide, panels of `PANEL_H` px stacked from the top, each with a
+//! plot area inset by `MARGIN_L`, `MARGIN_R`, `MARGIN_T`, `MARGIN_B`. Data map linearly to the
+//! plot area: `x_px = left + (x - x0) / (x1 - x0) * width`, `y_px = bottom - (y - y0) / (y1 - y0) *
+//! height`, with `[x0, x1]`, `[y0, y1]` the data range widened to "nice" tick values (1, 2, 2.5 or
+//! 5 times a power of ten, about 5 ticks). Non-finite points are skipped (they break the line).
+
+use crate::io::write_atomic;
+use std::path::Path;
+
+/// Figure width (px).
+pub const WIDTH: f64 = 720.0;
+/// Height of one panel (px).
+pub const PANEL_H: f64 = 300.0;
+/// Left margin of a panel's plot area (px).
+pub const MARGIN_L: f64 = 80.0;
+/// Right margin (px).
+pub const MARGIN_R: f64 = 20.0;
+/// Top margin (px).
+pub const MARGIN_T: f64 = 36.0;
+/// Bottom margin (px).
+pub const MARGIN_B: f64 = 50.0;
+
+const COLORS: [&str; 6] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+];
+
+/// One line of a panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// (x, y) points in data units.
+    pub points: Vec<(f64, f64)>,
+    /// Dashed line (e.g. a reference).
+    pub dashed: bool,
+}
+
+/// One panel: axes, labels and its series.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Panel {
+    /// Title above the plot area.
+    pub title: String,
+    /// x-axis label (with its unit).
+    pub x_label: String,
+    /// y-axis label (with its unit).
+    pub y_label: String,
+    /// The lines.
+    pub series: Vec<Series>,
+}
+
+/// "Nice" axis range and tick step covering `[lo, hi]` with about `n` intervals.
+pub fn nice_range(lo: f64, hi: f64, n: usize) -> (f64, f64, f64) {
+    let (lo, hi) = if (hi - lo).abs() <= f64::EPSILON * lo.abs().max(hi.abs()).max(1e-300) {
+        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        (lo - d, hi + d)
+    } else {
+        (lo, hi)
+    };
+    let raw = (hi - lo) / n.max(1) as f64;
+    let p = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * p)
+        .find(|s| *s >= raw * (1.0 - 1e-12))
+        .unwrap_or(10.0 * p);
+    ((lo / step).floor() * step, (hi / step).ceil() * step, step)
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Tick label: as few digits as the step needs.
+fn tick(v: f64, step: f64) -> String {
+    let e = step.log10().floor();
+    let extra = f64::from(u8::from((step / 10f64.powf(e) - 2.5).abs() < 1e-9));
+    let digits = (extra - e).max(0.0) as usize;
+    let v = if v.abs() < step * 1e-9 { 0.0 } else { v };
+    format!("{v:.digits$}")
+}
+
+/// The SVG text of the panels.
+pub fn render(panels: &[Panel]) -> String {
+    let height = PANEL_H * panels.len().max(1) as f64;
+    let mut o = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH}\" height=\"{height}\" viewBox=\"0 0 {WIDTH} {height}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    );
+    for (i, p) in panels.iter().enumerate() {
+        let top = i as f64 * PANEL_H + MARGIN_T;
+        let bottom = (i + 1) as f64 * PANEL_H - MARGIN_B;
+        let (left, right) = (MARGIN_L, WIDTH - MARGIN_R);
+        let finite = p
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|q| q.0.is_finite() && q.1.is_finite());
+        let (mut xl, mut xh, mut yl, mut yh) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for q in finite {
+            xl = xl.min(q.0);
+            xh = xh.max(q.0);
+            yl = yl.min(q.1);
+            yh = yh.max(q.1);
+        }
+        if xl > xh {
+            (xl, xh, yl, yh) = (0.0, 1.0, 0.0, 1.0);
+        }
+        let (x0, x1, xs) = nice_range(xl, xh, 6);
+        let (y0, y1, ys) = nice_range(yl, yh, 5);
+        let px = |x: f64| left + (x - x0) / (x1 - x0) * (right - left);
+        let py = |y: f64| bottom - (y - y0) / (y1 - y0) * (bottom - top);
+        o += &format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" font-size=\"14\">{}</text>\n",
+            (left + right) / 2.0,
+            top - 12.0,
+            esc(&p.title)
+        );
+        // Grid and ticks.
+        let mut k = 0;
+        loop {
+            let x = x0 + k as f64 * xs;
+            if x > x1 + 1e-9 * xs {
+                break;
+            }
+            o += &format!(
+                "<line x1=\"{0:.1}\" y1=\"{top:.1}\" x2=\"{0:.1}\" y2=\"{bottom:.1}\" stroke=\"#ddd\"/>\n<text x=\"{0:.1}\" y=\"{1:.1}\" text-anchor=\"middle\">{2}</text>\n",
+                px(x),
+                bottom + 16.0,
+                tick(x, xs)
+            );
+            k += 1;
+        }
+        let mut k = 0;
+        loop {
+            let y = y0 + k as f64 * ys;
+            if y > y1 + 1e-9 * ys {
+                break;
+            }
+            o += &format!(
+                "<line x1=\"{left:.1}\" y1=\"{0:.1}\" x2=\"{right:.1}\" y2=\"{0:.1}\" stroke=\"#ddd\"/>\n<text x=\"{1:.1}\" y=\"{2:.1}\" text-anchor=\"end\">{3}</text>\n",
+                py(y),
+                left - 6.0,
+                py(y) + 4.0,
+                tick(y, ys)
+            );
+            k += 1;
+        }
+        o += &format!(
+            "<rect x=\"{left:.1}\" y=\"{top:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"black\"/>\n",
+            right - left,
+            bottom - top
+        );
+        o += &format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\n",
+            (left + right) / 2.0,
+            bottom + 36.0,
+            esc(&p.x_label)
+        );
+        let ymid = (top + bottom) / 2.0;
+        o += &format!(
+            "<text x=\"20\" y=\"{ymid:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 20 {ymid:.1})\">{}</text>\n",
+            esc(&p.y_label)
+        );
+        for (si, s) in p.series.iter().enumerate() {
+            let color = COLORS[si % COLORS.len()];
+            let dash = if s.dashed {
+                " stroke-dasharray=\"6 4\""
+            } else {
+                ""
+            };
+            // Polylines between non-finite points.
+            for run in s
+                .points
+                .split(|q| !(q.0.is_finite() && q.1.is_finite()))
+                .filter(|r| !r.is_empty())
+            {
+                let pts: Vec<String> = run
+                    .iter()
+                    .map(|q| format!("{:.2},{:.2}", px(q.0), py(q.1)))
+                    .collect();
+                o += &format!(
+                    "<polyline fill=\"none\" stroke=\"{color}\" stroke-width=\"1.5\"{dash} points=\"{}\"/>\n",
+                    pts.join(" ")
+                );
+            }
+            let ly = top + 16.0 + 16.0 * si as f64;
+            o += &format!(
+                "<line x1=\"{:.1}\" y1=\"{ly:.1}\" x2=\"{:.1}\" y2=\"{ly:.1}\" stroke=\"{color}\" stroke-width=\"1.5\"{dash}/>\n<text x=\"{:.1}\" y=\"{:.1}\">{}</text>\n",
+                right - 190.0,
+                right - 160.0,
+                right - 154.0,
+                ly + 4.0,
+                esc(&s.label)
+            );
+        }
+    }
+    o += "</svg>\n";
+    o
+}
+
+/// Write the panels to `path` (atomically).
+pub fn write(panels: &[Panel], path: &Path) -> anyhow::Result<()> {
+    let text = render(panels);
+    write_atomic(path, |o| {
+        o.write_all(text.as_bytes())?;
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_use_the_digits_of_the_step() {
+        assert_eq!(tick(600.0, 200.0), "600");
+        assert_eq!(tick(-0.4, 0.2), "-0.4");
+        assert_eq!(tick(0.75, 0.05), "0.75");
+        assert_eq!(tick(0.5, 0.25), "0.50");
+        assert_eq!(tick(25.0, 2.5), "25.0");
+        assert_eq!(tick(50.0, 25.0), "50");
+        assert_eq!(tick(1e-17, 0.1), "0.0");
+    }
+
+    #[test]
+    fn nice_ranges_cover_the_data_with_round_steps() {
+        assert_eq!(nice_range(0.0, 720.0, 6), (0.0, 800.0, 200.0));
+        let (a, b, s) = nice_range(-0.7611, -0.0202, 5);
+        assert!(
+            (s - 0.2).abs() < 1e-12 && a <= -0.7611 && b >= -0.0202,
+            "{a} {b} {s}"
+        );
+        let (a, b, s) = nice_range(0.78, 1.0, 5);
+        assert!((s - 0.05).abs() < 1e-12 && (a - 0.75).abs() < 1e-12 && (b - 1.0).abs() < 1e-12);
+        // A flat series still gets a range.
+        let (a, b, _) = nice_range(3.0, 3.0, 5);
+        assert!(a < 3.0 && b > 3.0);
+    }
+
+    /// The end points of a series land on the corners of the plot area when they span the
+    /// nice range; labels are escaped; a NaN breaks the line into two polylines.
+    #[test]
+    fn points_map_onto_the_plot_area() {
+        let p = Panel {
+            title: "r <&> z".into(),
+            x_label: "wake age (deg)".into(),
+            y_label: "r/R".into(),
+            series: vec![
+                Series {
+                    label: "free wake".into(),
+                    points: vec![(0.0, 0.0), (50.0, f64::NAN), (100.0, 1.0)],
+                    dashed: false,
+                },
+                Series {
+                    label: "Landgrebe".into(),
+                    points: vec![(0.0, 0.0), (100.0, 1.0)],
+                    dashed: true,
+                },
+            ],
+        };
+        let svg = render(&[p]);
+        assert!(svg.starts_with("<svg ") && svg.ends_with("</svg>\n"));
+        assert!(svg.contains("r &lt;&amp;&gt; z"));
+        let left = MARGIN_L;
+        let bottom = PANEL_H - MARGIN_B;
+        let (right, top) = (WIDTH - MARGIN_R, MARGIN_T);
+        let want = format!("points=\"{left:.2},{bottom:.2} {right:.2},{top:.2}\"");
+        assert!(svg.contains(&want), "{svg}");
+        assert_eq!(svg.matches("<polyline").count(), 3);
+        assert_eq!(svg.matches("stroke-dasharray").count(), 2);
+    }
+}
