@@ -84,6 +84,13 @@ fn tick(v: f64, step: f64) -> String {
     format!("{v:.digits$}")
 }
 
+/// Tick positions v0, v0 + step, ... up to v1 (inclusive to rounding).
+fn tick_values(v0: f64, v1: f64, step: f64) -> impl Iterator<Item = f64> {
+    (0..)
+        .map(move |k| v0 + k as f64 * step)
+        .take_while(move |v| *v <= v1 + 1e-9 * step)
+}
+
 /// The SVG text of the panels.
 pub fn render(panels: &[Panel]) -> String {
     let height = PANEL_H * panels.len().max(1) as f64;
@@ -120,26 +127,15 @@ pub fn render(panels: &[Panel]) -> String {
             esc(&p.title)
         );
         // Grid and ticks.
-        let mut k = 0;
-        loop {
-            let x = x0 + k as f64 * xs;
-            if x > x1 + 1e-9 * xs {
-                break;
-            }
+        for x in tick_values(x0, x1, xs) {
             o += &format!(
                 "<line x1=\"{0:.1}\" y1=\"{top:.1}\" x2=\"{0:.1}\" y2=\"{bottom:.1}\" stroke=\"#ddd\"/>\n<text x=\"{0:.1}\" y=\"{1:.1}\" text-anchor=\"middle\">{2}</text>\n",
                 px(x),
                 bottom + 16.0,
                 tick(x, xs)
             );
-            k += 1;
         }
-        let mut k = 0;
-        loop {
-            let y = y0 + k as f64 * ys;
-            if y > y1 + 1e-9 * ys {
-                break;
-            }
+        for y in tick_values(y0, y1, ys) {
             o += &format!(
                 "<line x1=\"{left:.1}\" y1=\"{0:.1}\" x2=\"{right:.1}\" y2=\"{0:.1}\" stroke=\"#ddd\"/>\n<text x=\"{1:.1}\" y=\"{2:.1}\" text-anchor=\"end\">{3}</text>\n",
                 py(y),
@@ -147,7 +143,6 @@ pub fn render(panels: &[Panel]) -> String {
                 py(y) + 4.0,
                 tick(y, ys)
             );
-            k += 1;
         }
         o += &format!(
             "<rect x=\"{left:.1}\" y=\"{top:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"black\"/>\n",
