@@ -100,17 +100,30 @@ impl TipAverage {
         Some((var(self.sum[j][2], mr), var(self.sum[j][3], mz)))
     }
 
+    /// Landgrebe's tip-vortex (r/R, z/R) at age index j and the window's mean C_T (solidity,
+    /// fitted linear twist and blade count of the model).
+    pub fn landgrebe(&self, w: &FreeWake, j: usize) -> (f64, f64) {
+        let m = &w.model;
+        let (ct, a) = (self.ct(), (j as f64 * w.opts.dpsi_deg).to_radians());
+        let tw = landgrebe::linear_twist_deg(m);
+        (
+            landgrebe::r_over_r(ct, a),
+            landgrebe::z_over_r(ct, m.solidity(), tw, m.blades, a),
+        )
+    }
+
     /// Two panels (r/R and z/R of the tip vortex against wake age), the window's mean and, in
     /// hover, Landgrebe's trajectory at the window's mean C_T (dashed).
     pub fn panels(&self, w: &FreeWake, hover: bool) -> Vec<Panel> {
         let m = &w.model;
         let ct = self.ct();
-        let (sigma, tw) = (m.solidity(), landgrebe::linear_twist_deg(m));
         let d = w.opts.dpsi_deg;
         let ages: Vec<f64> = (0..self.ages()).map(|j| j as f64 * d).collect();
         let mean: Vec<(f64, f64)> = (0..self.ages())
             .map(|j| self.mean(j).unwrap_or((f64::NAN, f64::NAN)))
             .collect();
+        let refs: Vec<(f64, f64)> = (0..self.ages()).map(|j| self.landgrebe(w, j)).collect();
+        let pick = |v: &(f64, f64), q: usize| if q == 0 { v.0 } else { v.1 };
         let title = format!(
             "tip vortex, mean over {} steps x {} blades (C_T = {ct:.5})",
             self.steps, m.blades
@@ -122,7 +135,7 @@ impl TipAverage {
                 points: ages
                     .iter()
                     .zip(&mean)
-                    .map(|(&a, v)| (a, if q == 0 { v.0 } else { v.1 }))
+                    .map(|(&a, v)| (a, pick(v, q)))
                     .collect(),
                 dashed: false,
             }];
@@ -131,15 +144,8 @@ impl TipAverage {
                     label: "Landgrebe at mean C_T".into(),
                     points: ages
                         .iter()
-                        .map(|&a| {
-                            let z = a.to_radians();
-                            let v = if q == 0 {
-                                landgrebe::r_over_r(ct, z)
-                            } else {
-                                landgrebe::z_over_r(ct, sigma, tw, m.blades, z)
-                            };
-                            (a, v)
-                        })
+                        .zip(&refs)
+                        .map(|(&a, v)| (a, pick(v, q)))
                         .collect(),
                     dashed: true,
                 });
@@ -158,9 +164,6 @@ impl TipAverage {
     /// Landgrebe's tip-vortex position at the window's mean C_T (`landgrebe_r_over_r`,
     /// `landgrebe_z_over_r`: solidity, fitted linear twist and blade count of the model).
     pub fn write_csv(&self, w: &FreeWake, hover: bool, path: &Path) -> anyhow::Result<()> {
-        let m = &w.model;
-        let ct = self.ct();
-        let (sigma, tw) = (m.solidity(), landgrebe::linear_twist_deg(m));
         let d = w.opts.dpsi_deg;
         write_atomic(path, |o| {
             write!(o, "wake_age_deg,r_over_r,z_over_r,r_std,z_std,samples")?;
@@ -175,13 +178,8 @@ impl TipAverage {
                 let age = j as f64 * d;
                 write!(o, "{age:.4},{r:.6},{z:.6},{sr:.6},{sz:.6},{}", self.n[j])?;
                 if hover {
-                    let a = age.to_radians();
-                    write!(
-                        o,
-                        ",{:.6},{:.6}",
-                        landgrebe::r_over_r(ct, a),
-                        landgrebe::z_over_r(ct, sigma, tw, m.blades, a)
-                    )?;
+                    let (lr, lz) = self.landgrebe(w, j);
+                    write!(o, ",{lr:.6},{lz:.6}")?;
                 }
                 writeln!(o)?;
             }

@@ -64,7 +64,7 @@ struct Panel {
 /// `search` panels from the root (all of them when `search >= g.len()`; at least the first).
 /// Returns (rings, index of the peak).
 pub(super) fn roll_up(g: &[f64], search: usize) -> (Vec<f64>, usize) {
-    let kmax = (0..search.clamp(1, g.len().max(1)).min(g.len()))
+    let kmax = (0..search.max(1).min(g.len()))
         .max_by(|&x, &y| g[x].abs().total_cmp(&g[y].abs()))
         .unwrap_or(0);
     let r = (0..g.len())
@@ -145,6 +145,7 @@ impl FreeWake {
         let vinf = self.freestream();
         let implicit = self.opts.circulation == WakeCirculation::Implicit;
         let rolled_at_blade = self.n_rollup == 0;
+        let search = self.rollup_panels();
         let (mut thrust, mut torque, mut gmax) = (0.0, 0.0, 0.0f64);
         for b in 0..nb {
             let fr = self.frame(b, psi);
@@ -210,7 +211,7 @@ impl FreeWake {
             let wake_weight = blend.map_or(1.0, |bl| 1.0 - bl.weight);
             let rings_of = |g: &[f64]| -> (Vec<f64>, Option<usize>) {
                 if rolled_at_blade {
-                    let (r, k) = roll_up(g, self.rollup_panels);
+                    let (r, k) = roll_up(g, search);
                     (r, Some(k))
                 } else {
                     (g.to_vec(), None)
@@ -315,7 +316,7 @@ impl FreeWake {
                 };
             }
             // Roll-up: rings outboard of the peak carry the peak.
-            let (r, _) = roll_up(&gb, self.rollup_panels);
+            let (r, _) = roll_up(&gb, search);
             self.gamma[b * np..(b + 1) * np].copy_from_slice(&r);
         }
         let rho = m.atmosphere.density_kg_m3;
@@ -376,7 +377,7 @@ mod tests {
         assert_eq!(trailed, vec![-8.0, -6.0, -4.0, 0.0, 0.0, 0.0, 18.0]);
         assert_eq!(roll_up(&g, 0).1, 0);
         let mut w = wake(WakeCirculation::Implicit, 8, 1);
-        assert_eq!(w.rollup_panels, 7);
+        assert_eq!(w.rollup_panels(), 7);
         let m = w.model.clone();
         let opts = WakeOptions {
             rollup_peak_max_r_over_r: 0.95,
@@ -384,7 +385,7 @@ mod tests {
         };
         w = FreeWake::new(&m, &opts, Evaluator::DirectF64).unwrap();
         let inside = w.span.colloc_r.iter().filter(|&&r| r <= 0.95).count();
-        assert_eq!(w.rollup_panels, inside);
+        assert_eq!(w.rollup_panels(), inside);
         assert!(inside < 7);
         let bad = WakeOptions {
             rollup_peak_max_r_over_r: 1.5,

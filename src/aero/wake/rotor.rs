@@ -130,9 +130,6 @@ pub struct FreeWake {
     /// Wake age (steps) at which the trailed sheet outboard of the peak rolls up (0 = at the
     /// blade).
     pub n_rollup: usize,
-    /// Panels (from the root) among which the circulation peak that starts the roll-up is
-    /// searched: those with collocation r/R <= `rollup_peak_max_r_over_r` (at least one).
-    pub rollup_panels: usize,
     /// Loads of the last step.
     pub loads: Loads,
     /// Induced velocity at the collocation points of the last evaluation (m/s).
@@ -221,12 +218,6 @@ impl FreeWake {
             n_free,
             n_age,
             n_rollup,
-            rollup_panels: span
-                .colloc_r
-                .iter()
-                .filter(|&&r| r <= opts.rollup_peak_max_r_over_r)
-                .count()
-                .max(1),
             loads: Loads::default(),
             colloc_vel: vec![[0.0; 3]; nb * np],
             samples: vec![PanelSample::default(); nb * np],
@@ -485,10 +476,22 @@ impl FreeWake {
         let (np, na) = (self.np(), self.n_age);
         let at = |k: usize| (b * np + k) * na + j;
         let g: Vec<f64> = (0..np).map(|k| self.ring[at(k)]).collect();
-        let (rolled, _) = super::lifting::roll_up(&g, self.rollup_panels);
+        let (rolled, _) = super::lifting::roll_up(&g, self.rollup_panels());
         for (k, r) in rolled.into_iter().enumerate() {
             self.ring[at(k)] = r;
         }
+    }
+
+    /// Panels (from the root) among which the circulation peak that starts the roll-up is
+    /// searched: those with collocation r/R <= `rollup_peak_max_r_over_r` (at least one).
+    pub fn rollup_panels(&self) -> usize {
+        let lim = self.opts.rollup_peak_max_r_over_r;
+        self.span
+            .colloc_r
+            .iter()
+            .filter(|&&r| r <= lim)
+            .count()
+            .max(1)
     }
 
     /// Largest core radius (m): `max_core_radius_over_r` x R.

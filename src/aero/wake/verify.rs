@@ -59,25 +59,25 @@ pub fn cases() -> Vec<Case> {
             name: "wake_landgrebe_hover",
             description: "UH-60A hover tip vortex vs Landgrebe (5 deg, 8 trailers)",
             fast: false,
-            run: || landgrebe_case(5.0),
+            run: || landgrebe_case(5.0, evaluator()?, false),
         },
         Case {
             name: "wake_landgrebe_hover_symmetric",
             description: "UH-60A hover tip vortex vs Landgrebe (5 deg, 8 trailers, blade symmetry)",
             fast: false,
-            run: || landgrebe_case_opts(5.0, evaluator()?, true),
+            run: || landgrebe_case(5.0, evaluator()?, true),
         },
         Case {
             name: "wake_landgrebe_hover_fine",
             description: "UH-60A hover tip vortex vs Landgrebe (2.5 deg, 8 trailers, treecode)",
             fast: false,
-            run: || landgrebe_case_with(2.5, Evaluator::Tree { tol: 1e-4 }),
+            run: || landgrebe_case(2.5, Evaluator::Tree { tol: 1e-4 }, false),
         },
         Case {
             name: "wake_landgrebe_hover_coarse",
             description: "UH-60A hover tip vortex vs Landgrebe (10 deg, coarse)",
             fast: false,
-            run: || landgrebe_case(10.0),
+            run: || landgrebe_case(10.0, evaluator()?, false),
         },
         Case {
             name: "wake_caradonna_tung_hover",
@@ -95,19 +95,19 @@ pub fn cases() -> Vec<Case> {
             name: "wake_momentum_hover",
             description: "free-wake hover C_T vs BEMT with uniform inflow (5 deg)",
             fast: false,
-            run: || momentum_case(5.0, 12),
+            run: || momentum_case(5.0, 12, false),
         },
         Case {
             name: "wake_momentum_hover_symmetric",
             description: "free-wake hover C_T vs BEMT with uniform inflow (5 deg, blade symmetry)",
             fast: false,
-            run: || momentum_case_opts(5.0, 12, true),
+            run: || momentum_case(5.0, 12, true),
         },
         Case {
             name: "wake_momentum_hover_coarse",
             description: "free-wake hover C_T vs BEMT with uniform inflow (10 deg)",
             fast: false,
-            run: || momentum_case(10.0, 8),
+            run: || momentum_case(10.0, 8, false),
         },
     ]
 }
@@ -234,15 +234,7 @@ pub fn averaged_hover(
     Ok(HoverAverage { ct, tip, sem })
 }
 
-fn landgrebe_case(dpsi: f64) -> anyhow::Result<Vec<Check>> {
-    landgrebe_case_with(dpsi, evaluator()?)
-}
-
-fn landgrebe_case_with(dpsi: f64, eval: Evaluator) -> anyhow::Result<Vec<Check>> {
-    landgrebe_case_opts(dpsi, eval, false)
-}
-
-fn landgrebe_case_opts(dpsi: f64, eval: Evaluator, symmetric: bool) -> anyhow::Result<Vec<Check>> {
+fn landgrebe_case(dpsi: f64, eval: Evaluator, symmetric: bool) -> anyhow::Result<Vec<Check>> {
     let m = uh60a()?;
     let opts = WakeOptions {
         blade_symmetry: symmetric,
@@ -286,11 +278,7 @@ fn landgrebe_case_opts(dpsi: f64, eval: Evaluator, symmetric: bool) -> anyhow::R
     Ok(v)
 }
 
-fn momentum_case(dpsi: f64, trailers: usize) -> anyhow::Result<Vec<Check>> {
-    momentum_case_opts(dpsi, trailers, false)
-}
-
-fn momentum_case_opts(dpsi: f64, trailers: usize, symmetric: bool) -> anyhow::Result<Vec<Check>> {
+fn momentum_case(dpsi: f64, trailers: usize, symmetric: bool) -> anyhow::Result<Vec<Check>> {
     let m = uh60a()?;
     let opts = WakeOptions {
         blade_symmetry: symmetric,
