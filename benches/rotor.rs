@@ -1,13 +1,24 @@
-//! The full UH-60A rotor structure built from its parts (`hhc::rotor::RotorStructure`: 4 elastic
-//! blades of 8 elements of order 4, hinges, lag dampers, pitch links, swashplates, scissors,
-//! servos), in vacuo, steady rotation at 27 rad/s with a constant collective (theta_0 = 8 deg;
-//! with cyclic strokes the first step after the start needs step cuts and fails for this blade
-//! discretization: see docs/rotor.md), generalized-alpha (rho_inf = 0.6) at 2-degree azimuth steps. Reports the time per step and the
-//! number of unknowns; one revolution (180 steps) is timed once after the criterion run, with the
-//! Newton iterations per step. Run with `RAYON_NUM_THREADS=1` for the one-core figure.
+//! The full UH-60A rotor built from its parts (`hhc::rotor::RotorStructure`: 4 elastic blades of
+//! 8 elements of order 4, hinges, lag dampers, pitch links, swashplates, scissors, servos).
+//!
+//! 1. `uh60a_structure_step_2deg`: the structure alone, in vacuo, steady rotation at 27 rad/s
+//!    with a constant collective (theta_0 = 8 deg), generalized-alpha (rho_inf = 0.6) at 2-degree
+//!    azimuth steps; one revolution (180 steps) is timed after the criterion run, with the Newton
+//!    iterations per step.
+//! 2. `uh60a_coupled_step_c8513`: the coupled aeroelastic rotor (`hhc::rotor::AeroelasticRotor`:
+//!    blade elements on the deformed blades refreshed at every Newton iterate, ONERA stall,
+//!    Peters-He inflow) at the c8513 condition with the trimmed controls of the README (theta_0
+//!    15.54, theta_1c 2.09, theta_1s -1.18 deg), 2-degree steps,
+//!    settled over three revolutions (collective, cyclic ramped on, held);
+//!    then one revolution timed with its Newton iterations per step.
+//!
+//! Run with `RAYON_NUM_THREADS=1` for the one-core figure.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use hhc::model::condition::Condition;
 use hhc::model::rotor::RotorModel;
+use hhc::rotor::aeroelastic::{AeroelasticOptions, AeroelasticRotor};
+use hhc::rotor::study::flight_of;
 use hhc::rotor::RotorStructure;
 use hhc::structure::integrator::{GenAlpha, Integrator};
 
@@ -46,11 +57,45 @@ fn full_rotor(c: &mut Criterion) {
         iters += int.step(&mut r.system).expect("step").iterations;
     }
     eprintln!(
-        "one revolution (180 steps of 2 deg): {:.3} s, {:.2} Newton iterations per step",
+        "structure in vacuo, one revolution (180 steps of 2 deg): {:.3} s, {:.2} Newton iterations per step",
         t0.elapsed().as_secs_f64(),
         iters as f64 / 180.0
     );
 }
 
-criterion_group!(benches, full_rotor);
+fn coupled_rotor(c: &mut Criterion) {
+    let m = RotorModel::load("uh60a").expect("model");
+    let cond = Condition::load("c8513").expect("condition");
+    let kin = RotorStructure::build(&m).expect("build").kinematics;
+    let theta0 = 15.54f64.to_radians();
+    let u0 = kin.servo_strokes([theta0, 0.0, 0.0]);
+    let u = kin.servo_strokes([theta0, 2.09f64.to_radians(), (-1.18f64).to_radians()]);
+    let mut r = AeroelasticRotor::new(&m, &flight_of(&m, &cond), u0, AeroelasticOptions::default())
+        .expect("coupled rotor");
+    let n = r.steps_per_rev();
+    // one revolution of start on the collective (loads ramped on), the cyclic strokes ramped on
+    // over the second, then one more revolution to settle
+    for k in 0..3 * n {
+        let f = (k as f64 / n as f64 - 1.0).clamp(0.0, 1.0);
+        r.command_servos(std::array::from_fn(|i| u0[i] + f * (u[i] - u0[i])));
+        r.step().expect("start");
+    }
+    let mut g = c.benchmark_group("rotor");
+    g.sample_size(10);
+    g.bench_function("uh60a_coupled_step_c8513", |b| {
+        b.iter(|| r.step().expect("step"))
+    });
+    g.finish();
+    let (t0, i0) = (std::time::Instant::now(), r.newton_iterations);
+    for _ in 0..n {
+        r.step().expect("step");
+    }
+    eprintln!(
+        "coupled rotor at c8513, one revolution ({n} steps of 2 deg): {:.3} s, {:.2} Newton iterations per step",
+        t0.elapsed().as_secs_f64(),
+        (r.newton_iterations - i0) as f64 / n as f64
+    );
+}
+
+criterion_group!(benches, full_rotor, coupled_rotor);
 criterion_main!(benches);

@@ -10,7 +10,8 @@
 //! DIR/step_<input>.csv    for each input name (th_c_N ... th_s_Nm1): t_s (uniform from 0) and
 //!                         fz_c_n, fz_s_n, mx_c_nm, mx_s_nm, my_c_nm, my_s_nm (baseline removed)
 //! ```
-//! Output: the plant folder and fit files of `hhc::hhc::identify::fit::write_identification`.
+//! Output: the plant folder and fit files of `hhc::hhc::identify::fit::write_identification`;
+//! from the rotor also `DIR/responses/` (the experiment in the input format above).
 //! Bad input (missing file or column, non-uniform time, row counts that differ, NaN, zero
 //! amplitude, bad option) exits 2 naming the file or flag; nothing is written before the
 //! identification has succeeded.
@@ -308,6 +309,7 @@ fn run_rotor(a: &IdentifyArgs, method: &Method) -> anyhow::Result<i32> {
     );
     let (plant, _) = exp.plant(method, a.order, source)?;
     let report = write_identification(&a.out, &plant, &exp.data)?;
+    exp.write_responses(&a.out.join("responses"))?;
     let auth = plant.reduced.dcgain()?;
     println!(
         "baseline N/rev: fz {:.1} N, mx {:.1} N m, my {:.1} N m",

@@ -81,6 +81,9 @@ impl Progress for Bar {
         self.bar.set_message(format!("last {wall_s:.2} s"));
         self.bar.inc(1);
     }
+    fn case_note(&mut self, label: &str, note: &str) {
+        self.bar.set_message(format!("{label}: {note}"));
+    }
     fn end(&mut self) {
         self.bar.finish_and_clear();
     }
@@ -102,6 +105,10 @@ impl Progress for Lines {
             ),
             Some(e) => eprintln!("[{}/{}] {label}: FAILED: {e}", self.done, self.total),
         }
+    }
+    fn case_note(&mut self, label: &str, note: &str) {
+        let el = self.start.elapsed().as_secs_f64();
+        eprintln!("  {label} ({el:.0} s): {note}");
     }
 }
 

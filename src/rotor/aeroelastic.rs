@@ -176,6 +176,8 @@ pub struct AeroelasticRotor {
     pub records: Vec<Vec<StationRecord>>,
     /// The last step's aerodynamic power absorbed from the blades (W): `-sum w (f.v + m.omega)`.
     pub aero_power_w: f64,
+    /// Newton iterations of the coupled steps so far (all sub-steps included).
+    pub newton_iterations: usize,
 }
 
 /// The aerodynamic section motion of a beam load point: section axes `[x_s, y_s, z_s] =
@@ -279,6 +281,7 @@ impl AeroelasticRotor {
             dpsi,
             steps_per_rev,
             step: 0,
+            newton_iterations: 0,
             servo_m,
             ramp_steps: 0,
             records: Vec::new(),
@@ -414,7 +417,8 @@ impl AeroelasticRotor {
                 section_loads(sys, blades, stations, ip, is, &ctx, t1)?;
                 Ok(())
             };
-            self.integ
+            let info = self
+                .integ
                 .step_with(system, &mut refresh)
                 .map_err(|e| match e {
                     AeroelasticError::Rotor(RotorError::Structure(source)) => {
@@ -427,6 +431,7 @@ impl AeroelasticRotor {
                     }
                     other => other,
                 })?;
+            self.newton_iterations += info.iterations;
         }
         // the loads of the converged configuration (the last refresh was at the last iterate,
         // before its correction): evaluate once more on the accepted state

@@ -99,6 +99,9 @@ pub trait Progress {
     fn begin(&mut self, to_run: usize, finished: usize);
     /// A case finished (`error` is None when it succeeded).
     fn case_done(&mut self, label: &str, wall_s: f64, error: Option<&str>);
+    /// A running case reports where it is (a stage of a long study: a trim revolution, an
+    /// experiment run); the default ignores it.
+    fn case_note(&mut self, _label: &str, _note: &str) {}
     /// After the last case.
     fn end(&mut self) {}
 }
@@ -217,6 +220,14 @@ fn row(sweep: &Sweep, i: usize, rec: Option<&Record>) -> Vec<String> {
     r
 }
 
+/// What a worker sends the collecting thread about a case.
+enum Msg {
+    /// A progress note of the running case.
+    Note(String),
+    /// The case ended (its record, or why none could be written).
+    Done(anyhow::Result<Record>),
+}
+
 /// Run case `i` into its staging folder and rename it into place.
 fn run_case(
     sweep: &Sweep,
@@ -224,6 +235,7 @@ fn run_case(
     cases_dir: &Path,
     threads: usize,
     backend: Backend,
+    note: &(dyn Fn(&str) + Sync),
 ) -> anyhow::Result<Record> {
     let name = case_name(sweep, i);
     let stage_dir = cases_dir.join(format!(".{name}.partial"));
@@ -248,6 +260,7 @@ fn run_case(
                 threads,
                 backend,
                 previous: &previous,
+                note,
             };
             let input = sweep.input(i, &m, k);
             let v = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -355,7 +368,7 @@ pub fn run(sweep: &Sweep, opts: &Options, progress: &mut dyn Progress) -> anyhow
     write_summary(&records)?;
     progress.begin(todo.len(), skipped);
     let next = AtomicUsize::new(0);
-    let (tx, rx) = std::sync::mpsc::channel::<(usize, anyhow::Result<Record>)>();
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, Msg)>();
     let pool_error = std::thread::scope(|scope| -> anyhow::Result<()> {
         for _ in 0..jobs {
             let tx = tx.clone();
@@ -364,15 +377,25 @@ pub fn run(sweep: &Sweep, opts: &Options, progress: &mut dyn Progress) -> anyhow
                 let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
                     Ok(p) => p,
                     Err(e) => {
-                        let _ = tx.send((usize::MAX, Err(anyhow::anyhow!("thread pool: {e}"))));
+                        let _ = tx.send((
+                            usize::MAX,
+                            Msg::Done(Err(anyhow::anyhow!("thread pool: {e}"))),
+                        ));
                         return;
                     }
                 };
                 loop {
                     let k = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&i) = todo.get(k) else { break };
-                    let r = pool.install(|| run_case(sweep, i, cases_dir, threads, opts.backend));
-                    if tx.send((i, r)).is_err() {
+                    let notes = std::sync::Mutex::new(tx.clone());
+                    let note = |n: &str| {
+                        if let Ok(t) = notes.lock() {
+                            let _ = t.send((i, Msg::Note(n.to_string())));
+                        }
+                    };
+                    let r = pool
+                        .install(|| run_case(sweep, i, cases_dir, threads, opts.backend, &note));
+                    if tx.send((i, Msg::Done(r))).is_err() {
                         break;
                     }
                 }
@@ -380,7 +403,14 @@ pub fn run(sweep: &Sweep, opts: &Options, progress: &mut dyn Progress) -> anyhow
         }
         drop(tx);
         let mut last = Instant::now();
-        for (i, r) in rx {
+        for (i, msg) in rx {
+            let r = match msg {
+                Msg::Note(n) => {
+                    progress.case_note(&sweep.case_label(i), &n);
+                    continue;
+                }
+                Msg::Done(r) => r,
+            };
             if i == usize::MAX {
                 return r.map(|_| ());
             }

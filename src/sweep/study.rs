@@ -57,7 +57,7 @@ pub struct StageOutput {
 }
 
 /// What the runner gives a case.
-#[derive(Debug, Clone, Copy)]
+#[derive(Clone, Copy)]
 pub struct Ctx<'a> {
     /// Threads this case may use (its share of the sweep's budget; the case runs inside a rayon
     /// pool of this size).
@@ -66,6 +66,18 @@ pub struct Ctx<'a> {
     pub backend: Backend,
     /// Outputs of the earlier stages of this case's pipeline (empty for a single study).
     pub previous: &'a [StageOutput],
+    /// Progress notes of a long case (shown by the runner's progress, tagged with the case).
+    pub note: &'a (dyn Fn(&str) + Sync),
+}
+
+impl std::fmt::Debug for Ctx<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Ctx")
+            .field("threads", &self.threads)
+            .field("backend", &self.backend)
+            .field("previous", &self.previous)
+            .finish_non_exhaustive()
+    }
 }
 
 /// A study kind.

@@ -179,6 +179,30 @@ fn den_from_params(q: &[f64], n: usize) -> Vec<f64> {
     poly
 }
 
+/// Project the parameters `q` (factors `s^2 + e^q0 s + e^q1`, and `s + e^q` for odd `n`) onto
+/// denominators whose poles, in scaled time, decay at least at `slow` and are at most `fast` in
+/// magnitude: for a quadratic factor `s^2 + a s + b`, `2 slow <= a <= 2 fast` (complex roots'
+/// real part), `b >= a slow - slow^2` (the slower real root at most `-slow`) and `b <= fast^2`
+/// (complex roots' magnitude); for a linear factor `slow <= e^q <= fast`. Poles slower than a
+/// record or faster than the sampling cannot be identified; left free, the output-error search
+/// drifts there on channels of weak response and the realization puts eigenvalues on the
+/// imaginary axis (a factor of 1e17 beside one of 1e-2 loses every digit of the small root).
+fn project_poles(q: &mut [f64], n: usize, slow: f64, fast: f64) {
+    let d = slow;
+    for k in 0..n / 2 {
+        let a = q[2 * k].exp().clamp(2.0 * d, 2.0 * fast);
+        let b = q[2 * k + 1]
+            .exp()
+            .clamp(a * d - d * d, fast * fast)
+            .max(a * d - d * d);
+        q[2 * k] = a.ln();
+        q[2 * k + 1] = b.ln();
+    }
+    if n % 2 == 1 {
+        q[n - 1] = q[n - 1].clamp(d.ln(), fast.ln());
+    }
+}
+
 /// Stable parameters from poles (reflected into the left half plane, minimum decay `min_decay`).
 fn params_from_poles(poles: &[Complex<f64>], n: usize, min_decay: f64) -> Vec<f64> {
     let mut cplx: Vec<Complex<f64>> = Vec::new();
@@ -262,13 +286,46 @@ fn numerator(
 ) -> (DVector<f64>, DVector<f64>) {
     let cols: Vec<usize> = (0..=nz).map(|i| if i < n { i } else { n }).collect();
     let x = DMatrix::from_fn(basis.nrows(), cols.len(), |r, c| basis[(r, cols[c])]);
-    let b = x
-        .clone()
-        .svd(true, true)
-        .solve(y, 1e-14)
-        .unwrap_or_else(|_| DVector::zeros(cols.len()));
+    let b = least_squares(&x, y).unwrap_or_else(|| DVector::zeros(cols.len()));
     let r = y - &x * &b;
     (b, r)
+}
+
+/// Least-squares solution of `x b = y` for a tall `x` of few columns: Householder QR of the
+/// column-scaled `x` (a few hundred times cheaper than the SVD on the output-error fit's
+/// 900 x 4 bases, where it is called thousands of times per channel), and the SVD with a
+/// relative cut-off of 1e-14 when `R` is numerically singular (at most 1000 SVD sweeps: on a
+/// non-finite matrix nalgebra's unbounded SVD never returns). None when neither solves or the
+/// data are not finite (a trial denominator whose basis overflows).
+fn least_squares(x: &DMatrix<f64>, y: &DVector<f64>) -> Option<DVector<f64>> {
+    if !(x.iter().all(|v| v.is_finite()) && y.iter().all(|v| v.is_finite())) {
+        return None;
+    }
+    let nc = x.ncols();
+    let scale: Vec<f64> = (0..nc)
+        .map(|c| {
+            let n = x.column(c).norm();
+            if n > 0.0 {
+                1.0 / n
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let xs = DMatrix::from_fn(x.nrows(), nc, |r, c| x[(r, c)] * scale[c]);
+    let qr = xs.clone().qr();
+    let rr = qr.r();
+    let dmax = (0..nc).map(|i| rr[(i, i)].abs()).fold(0.0, f64::max);
+    let regular = dmax > 0.0 && (0..nc).all(|i| rr[(i, i)].abs() > 1e-12 * dmax);
+    let bs = if regular {
+        let qty = qr.q().tr_mul(y);
+        rr.solve_upper_triangular(&qty)?
+    } else {
+        xs.try_svd(true, true, f64::EPSILON, 1000)?
+            .solve(y, 1e-14)
+            .ok()?
+    };
+    Some(DVector::from_fn(nc, |c, _| bs[c] * scale[c]))
 }
 
 fn is_hurwitz(den: &[f64]) -> bool {
@@ -349,6 +406,7 @@ fn refine(
     dtau: f64,
     y: &DVector<f64>,
     max_iterations: usize,
+    (min_decay, max_speed): (f64, f64),
 ) -> Result<(Vec<f64>, f64, usize), IdentError> {
     let k = y.len();
     let ynorm = y.norm();
@@ -357,6 +415,7 @@ fn refine(
         let basis = step_basis(&den, dtau, k)?;
         Ok(numerator(&basis, n, nz, y).1)
     };
+    project_poles(&mut q, n, min_decay, max_speed);
     let mut r = eval(&q)?;
     let mut cost = r.norm_squared();
     let mut lambda = 1e-3;
@@ -382,11 +441,12 @@ fn refine(
                 lambda *= 10.0;
                 continue;
             };
-            let qn: Vec<f64> = q
+            let mut qn: Vec<f64> = q
                 .iter()
                 .zip(step.iter())
                 .map(|(a, b)| (a + b).clamp(-40.0, 40.0))
                 .collect();
+            project_poles(&mut qn, n, min_decay, max_speed);
             let rn = eval(&qn)?;
             let cn = rn.norm_squared();
             if cn.is_finite() && cn < cost {
@@ -432,7 +492,10 @@ pub fn tfest_channel(
     let dtau = dt_s / t_scale;
     let y = DVector::from_column_slice(y_unit);
     let ynorm = y.norm();
-    let min_decay = 1e-3;
+    // slowest decay (1 / scaled time) of a fitted pole: a time constant of 5 records; fastest
+    // pole: the Nyquist frequency of the sampling
+    let min_decay = 0.02;
+    let max_speed = std::f64::consts::PI / dtau;
     // Start: ERA on the step response itself. For k >= 1, y[k] = D + C (I - A)^-1 (I - A^k) B
     // is the Markov sequence of an (n + 1)-state system with the poles of A and one at z = 1;
     // realizing it (rather than the noise-amplifying step differences) and dropping the pole
@@ -484,7 +547,15 @@ pub fn tfest_channel(
     // basin of the output-error cost).
     let mut best: Option<(Vec<f64>, f64, usize)> = None;
     for q0 in [params_from_poles(&roots(&den1), n, min_decay), q0] {
-        let cand = refine(q0, n, nz, dtau, &y, opts.max_iterations)?;
+        let cand = refine(
+            q0,
+            n,
+            nz,
+            dtau,
+            &y,
+            opts.max_iterations,
+            (min_decay, max_speed),
+        )?;
         if best.as_ref().is_none_or(|b| cand.1 < b.1) {
             best = Some(cand);
         }

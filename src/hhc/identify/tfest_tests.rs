@@ -159,3 +159,30 @@ fn mimo_identification_reproduces_steps() {
         assert!(e < 1e-3, "{name}: dc gain error {e:e}");
     }
 }
+
+#[test]
+fn least_squares_matches_the_normal_equations_and_handles_rank_deficiency() {
+    // full rank: a tall 200 x 4 system of badly scaled columns; the residual must be orthogonal
+    // to every column (the normal equations) to round-off
+    let x = DMatrix::from_fn(200, 4, |r, c| {
+        let t = r as f64 / 199.0;
+        t.powi(c as i32 + 1) * 10f64.powi(3 * c as i32) + (7.0 * t + c as f64).sin()
+    });
+    let y = DVector::from_fn(200, |r, _| (r as f64 * 0.1).cos() + 0.3);
+    let b = least_squares(&x, &y).expect("full-rank solve");
+    let res = &y - &x * &b;
+    for c in 0..4 {
+        let col = x.column(c);
+        let rel = col.dot(&res).abs() / (col.norm() * y.norm());
+        assert!(rel < 1e-12, "column {c}: residual not orthogonal ({rel:e})");
+    }
+    // rank 3: a repeated column; the SVD fallback returns the minimum-norm solution, which
+    // splits the repeated column's weight equally and fits y exactly when y is in the range
+    let mut xd = x.clone();
+    let c0 = xd.column(0).clone_owned();
+    xd.set_column(3, &c0);
+    let yd = &xd * DVector::from_vec(vec![1.0, -2.0, 0.5, 1.0]);
+    let bd = least_squares(&xd, &yd).expect("rank-deficient solve");
+    assert!((bd[0] - bd[3]).abs() < 1e-8 * bd[0].abs(), "{bd}");
+    assert!((&yd - &xd * &bd).norm() < 1e-9 * yd.norm());
+}

@@ -12,6 +12,7 @@ use crate::hhc::conversion::HhcConversion;
 use crate::hhc::identify::{identify, Identified, Method, StepData};
 use crate::hhc::plant::{Plant, PlantMeta};
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 /// Largest step amplitude accepted (deg): beyond it the small-angle swashplate kinematics and
 /// the linear plant stop being a fair model.
@@ -85,13 +86,13 @@ pub struct Experiment {
 
 /// Sampled harmonic outputs of one run from the warm state with the HHC input `u` stepped on.
 fn one_run<R: HhcRotor>(
-    rotor: &R,
+    rotor: R,
     out: &HarmonicOutputs,
     act: &Actuator,
     u: &[f64; 6],
     opts: &ExperimentOptions,
 ) -> Result<Vec<[f64; 6]>, NonlinearError> {
-    let (mut rotor, mut out, mut act) = (rotor.clone(), out.clone(), act.clone());
+    let (mut rotor, mut out, mut act) = (rotor, out.clone(), act.clone());
     let m = rotor.steps_per_rev();
     let ns = opts.sampling.steps(m);
     act.set(rotor.t_s(), u)?;
@@ -106,13 +107,14 @@ fn one_run<R: HhcRotor>(
 }
 
 /// Run the experiment on a copy of `rotor` (trimmed, strokes `trim_m`); `progress(i)` is called
-/// after run `i` (0 = baseline, 1..=6 the inputs).
+/// after run `i` (0 = baseline, 1..=6 the inputs) finishes. The seven runs go in parallel on the
+/// current rayon pool, so they may finish in any order.
 pub fn run_experiment<R: HhcRotor>(
     rotor: &R,
     trim_m: [f64; 3],
     conv: &HhcConversion,
     opts: &ExperimentOptions,
-    progress: &mut dyn FnMut(usize),
+    progress: &mut (dyn FnMut(usize) + Send),
 ) -> Result<Experiment, NonlinearError> {
     opts.validate()?;
     let mut warm = rotor.clone();
@@ -123,18 +125,33 @@ pub fn run_experiment<R: HhcRotor>(
     for _ in 0..m {
         step_loop(&mut warm, &act, &mut out)?;
     }
-    let base = one_run(&warm, &out, &act, &[0.0; 6], opts)?;
-    progress(0);
+    // the baseline and the six step runs start from copies of the same warm state and are
+    // independent: they run in parallel on the case's thread pool
     let a = opts.amplitude_rad;
-    let mut y = Vec::with_capacity(6);
-    for j in 0..6 {
-        let u: [f64; 6] = std::array::from_fn(|i| if i == j { a } else { 0.0 });
-        let run = one_run(&warm, &out, &act, &u, opts)?;
-        y.push(DMatrix::from_fn(run.len(), 6, |k, i| {
-            run[k][i] - base[k][i]
-        }));
-        progress(j + 1);
-    }
+    let inputs: Vec<[f64; 6]> = (0..7)
+        .map(|j| std::array::from_fn(|i| if j > 0 && i + 1 == j { a } else { 0.0 }))
+        .collect();
+    let starts: Vec<(usize, R, [f64; 6])> = inputs
+        .into_iter()
+        .enumerate()
+        .map(|(j, u)| (j, warm.clone(), u))
+        .collect();
+    let done = std::sync::Mutex::new(progress);
+    let mut runs = starts
+        .into_par_iter()
+        .map(|(j, r, u)| {
+            let y = one_run(r, &out, &act, &u, opts);
+            if let Ok(mut p) = done.lock() {
+                (*p)(j);
+            }
+            y
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let base = runs.remove(0);
+    let y: Vec<DMatrix<f64>> = runs
+        .iter()
+        .map(|run| DMatrix::from_fn(run.len(), 6, |k, i| run[k][i] - base[k][i]))
+        .collect();
     let baseline_y = base[0];
     let mut y_max = baseline_y.map(f64::abs);
     for yj in &y {
@@ -184,5 +201,54 @@ impl Experiment {
             reduced: id.reduced.clone(),
         };
         Ok((plant, id))
+    }
+}
+
+impl Experiment {
+    /// Write the experiment in the input format of `hhc identify --from-responses`:
+    /// `dir/responses.toml` (`amplitude_rad`, `baseline_y`, `omega_rad_s`, `blades`) and one
+    /// `dir/step_<input>.csv` per input (`t_s` and the six baseline-removed outputs), so that the
+    /// identification can be rerun, with other settings, without the rotor.
+    pub fn write_responses(&self, dir: &std::path::Path) -> anyhow::Result<()> {
+        use crate::hhc::identify::fit::OUTPUT_UNITS;
+        use crate::hhc::{INPUT_NAMES, OUTPUT_NAMES};
+        use crate::io::write_atomic;
+        std::fs::create_dir_all(dir)?;
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:.12e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        write_atomic(dir.join("responses.toml"), |w| {
+            writeln!(
+                w,
+                "# the identification experiment of hhc::hhc::nonlinear::experiment"
+            )?;
+            writeln!(w, "amplitude_rad = [{}]", list(&self.data.amplitude))?;
+            writeln!(w, "baseline_y = [{}]", list(&self.baseline_y))?;
+            writeln!(w, "omega_rad_s = {:.12e}", self.omega_rad_s)?;
+            writeln!(w, "blades = {}", self.blades)?;
+            Ok(())
+        })?;
+        let t = self.data.times();
+        for (j, name) in INPUT_NAMES.iter().enumerate() {
+            write_atomic(dir.join(format!("step_{name}.csv")), |w| {
+                write!(w, "t_s")?;
+                for (o, u) in OUTPUT_NAMES.iter().zip(OUTPUT_UNITS) {
+                    write!(w, ",{o}_{u}")?;
+                }
+                writeln!(w)?;
+                for (k, tk) in t.iter().enumerate() {
+                    write!(w, "{tk:.12e}")?;
+                    for i in 0..6 {
+                        write!(w, ",{:.12e}", self.data.y[j][(k, i)])?;
+                    }
+                    writeln!(w)?;
+                }
+                Ok(())
+            })?;
+        }
+        Ok(())
     }
 }

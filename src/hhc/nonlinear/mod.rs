@@ -73,7 +73,7 @@ impl From<InputError> for NonlinearError {
 }
 
 /// A time-marched rotor the HHC loop can drive through its servo strokes.
-pub trait HhcRotor: Clone {
+pub trait HhcRotor: Clone + Send {
     /// The march's error.
     type Error: std::error::Error + Send + Sync + 'static;
     /// Number of blades N.

@@ -8,10 +8,11 @@
 //! the files of [`super::output`]).
 
 use super::control::{self, run_controller, ControlRun, Controller, RunOptions};
-use super::experiment::{run_experiment, ExperimentOptions};
+use super::experiment::{run_experiment, Experiment, ExperimentOptions};
 use super::{rotor_err, NonlinearError};
 use crate::hhc::conversion::{HhcConversion, SwashplateKinematics};
 use crate::hhc::ga::tune::{tune, TuneOptions};
+use crate::hhc::identify::fit::write_identification;
 use crate::hhc::identify::tfest::TfestOptions;
 use crate::hhc::identify::Method;
 use crate::hhc::lqg::{self, DesignFile, LqgDesign, LqgProblem, NoiseOptions};
@@ -21,6 +22,7 @@ use crate::model::rotor::RotorModel;
 use crate::rotor::aeroelastic::{AeroelasticOptions, AeroelasticRotor};
 use crate::rotor::study::trim_rotor;
 use crate::rotor::trim::{TrimOptions, TrimRecord};
+use rayon::prelude::*;
 use std::path::Path;
 
 /// A trimmed rotor ready for HHC.
@@ -101,21 +103,57 @@ impl Default for StudyOptions {
 }
 
 /// Where the study is.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub enum Stage<'a> {
     /// A trim revolution.
     Trim(&'a TrimRecord),
-    /// Experiment run `i` finished (0 baseline, 1..=6 the inputs).
+    /// Experiment run `i` finished (0 baseline, 1..=6 the inputs; the runs go in parallel and
+    /// finish in any order).
     Experiment(usize),
     /// The plant is identified; the GA starts.
     Design,
-    /// A controller run starts.
-    Controller(&'static str),
+    /// The three controller runs start (in parallel).
+    Controllers,
+    /// A controller run finished (runs finish in any order).
+    ControllerDone(&'a ControlRun),
+}
+
+impl Stage<'_> {
+    /// One line for a progress display.
+    pub fn describe(&self) -> String {
+        match self {
+            Stage::Trim(r) => format!(
+                "trim rev {} ({}): thrust error {:+.2e}, moment errors {:+.2e} {:+.2e}",
+                r.rev,
+                r.phase.label(),
+                r.error[0],
+                r.error[1],
+                r.error[2]
+            ),
+            Stage::Experiment(0) => "identification: baseline run done".into(),
+            Stage::Experiment(i) => format!("identification: input {i} of 6 done"),
+            Stage::Design => "plant identified and reduced; GA-tuned LQG design".into(),
+            Stage::Controllers => "open loop, closed loop and T-matrix runs (in parallel)".into(),
+            Stage::ControllerDone(r) => {
+                let p = r.reduction_pct();
+                format!(
+                    "{} done: N/rev fz {:+.1} %, mx {:+.1} %, my {:+.1} % (reduction), max HHC {:.2} deg",
+                    r.controller,
+                    p[0],
+                    p[1],
+                    p[2],
+                    r.max_hhc_rad.to_degrees()
+                )
+            }
+        }
+    }
 }
 
 /// The study's results.
 #[derive(Debug, Clone)]
 pub struct Summary {
+    /// The identification experiment (step responses, baseline removed).
+    pub experiment: Experiment,
     /// The identified plant.
     pub plant: Plant,
     /// The LQG design (GA-tuned weights).
@@ -131,7 +169,7 @@ pub fn study(
     m: &RotorModel,
     c: &Condition,
     opts: &StudyOptions,
-    progress: &mut dyn FnMut(Stage),
+    progress: &mut (dyn FnMut(Stage) + Send),
 ) -> Result<Summary, NonlinearError> {
     opts.experiment.validate()?;
     opts.run.validate()?;
@@ -178,14 +216,26 @@ pub fn study(
         },
         control::t_matrix(&problem, &design.weights, &opts.run)?,
     ];
-    let mut runs = Vec::with_capacity(3);
-    for ctrl in controllers {
-        progress(Stage::Controller(ctrl.name()));
-        runs.push(run_controller(
-            &tr.rotor, tr.trim_m, &tr.conv, ctrl, &opts.run,
-        )?);
-    }
+    // the three runs start from copies of the same trimmed state and are independent: they go
+    // in parallel on the case's thread pool
+    progress(Stage::Controllers);
+    let starts: Vec<(AeroelasticRotor, Controller)> = controllers
+        .into_iter()
+        .map(|c| (tr.rotor.clone(), c))
+        .collect();
+    let done = std::sync::Mutex::new(&mut *progress);
+    let runs = starts
+        .into_par_iter()
+        .map(|(rotor, ctrl)| {
+            let r = run_controller(&rotor, tr.trim_m, &tr.conv, ctrl, &opts.run)?;
+            if let Ok(mut p) = done.lock() {
+                (*p)(Stage::ControllerDone(&r));
+            }
+            Ok(r)
+        })
+        .collect::<Result<Vec<_>, NonlinearError>>()?;
     Ok(Summary {
+        experiment: exp,
         plant,
         design,
         design_file,
@@ -193,10 +243,12 @@ pub fn study(
     })
 }
 
-/// Write `dir/plant/` (plant folder), `dir/design/` (design folder) and the run files into
-/// `dir`.
+/// Write `dir/responses/` (the experiment, input of `hhc identify --from-responses`),
+/// `dir/plant/` (plant folder with the fit report and the identified-vs-nonlinear step
+/// responses), `dir/design/` (design folder) and the run files into `dir`.
 pub fn write_study(dir: &Path, s: &Summary) -> anyhow::Result<()> {
-    s.plant.write(&dir.join("plant"))?;
+    s.experiment.write_responses(&dir.join("responses"))?;
+    write_identification(&dir.join("plant"), &s.plant, &s.experiment.data)?;
     let ddir = dir.join("design");
     std::fs::create_dir_all(&ddir)?;
     let mut meta = s.design_file.clone();

@@ -141,13 +141,13 @@ impl Study for Hhc {
         let s: Settings = case.settings_as("hhc")?;
         condition(case, "hhc", &s.condition).map(|_| ())
     }
-    fn run(&self, case: &CaseInput, out: &Path, _ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
+    fn run(&self, case: &CaseInput, out: &Path, ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
         let o = options(case)?;
         let m = rotor_model(case)?;
         let s: Settings = case.settings_as("hhc")?;
         let c = condition(case, "hhc", &s.condition)?;
         let t0 = std::time::Instant::now();
-        let summary = study(&m, &c, &o, &mut |_| {})?;
+        let summary = study(&m, &c, &o, &mut |st| (ctx.note)(&st.describe()))?;
         write_study(out, &summary)?;
         let mut v = Vec::new();
         for k in CONTROLLERS {
