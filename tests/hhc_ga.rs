@@ -109,8 +109,8 @@ fn seeded_tuning_is_bit_reproducible_on_the_cpu() {
     o.ga.population = 24;
     o.ga.generations = 6;
     o.ga.seed = 42;
-    let a = tune(&p, &est, &o).unwrap();
-    let b = tune(&p, &est, &o).unwrap();
+    let a = tune(&p, &est, &o, None).unwrap();
+    let b = tune(&p, &est, &o, None).unwrap();
     let bits = |r: &hhc::hhc::ga::GaResult| -> Vec<u64> {
         r.history
             .iter()
@@ -127,7 +127,7 @@ fn seeded_tuning_is_bit_reproducible_on_the_cpu() {
     assert_eq!(a.design.weights, b.design.weights);
     assert_eq!(a.design.k_x, b.design.k_x);
     o.ga.seed = 43;
-    let c = tune(&p, &est, &o).unwrap();
+    let c = tune(&p, &est, &o, None).unwrap();
     assert_ne!(bits(&a.ga), bits(&c.ga));
 }
 
@@ -143,7 +143,7 @@ fn tuned_design_reduces_vibration_within_the_amplitude_limit() {
     o.backend = Backend::Cpu;
     o.ga.population = 48;
     o.ga.generations = 25;
-    let r = tune(&p, &est, &o).unwrap();
+    let r = tune(&p, &est, &o, None).unwrap();
     let limit = o.fitness.amp_limit_rad;
     let chosen = r
         .candidates
@@ -160,4 +160,38 @@ fn tuned_design_reduces_vibration_within_the_amplitude_limit() {
     assert!(r.eval.residual < 1.0, "{:?}", r.eval);
     assert!(r.eval.max_amp_rad <= limit * 1.01, "{:?}", r.eval);
     assert!((r.eval.fitness - chosen.ga_fitness).abs() <= 1e-2 * chosen.ga_fitness);
+}
+
+/// The check against a second model: every design for the lagged plant regulates the
+/// disturbance with integral action through the plant's dc gain, so closed around the same plant
+/// with its gain reversed (`B -> -B`) each loop is unstable; `tune` with that check plant rejects
+/// every candidate and says why, while with the plant itself as the check the result is the
+/// unchecked one.
+#[test]
+fn candidates_unstable_on_the_check_plant_are_rejected() {
+    let p = lagged_plant(0.05, 3).unwrap();
+    let est = kalman(&p, &NoiseOptions::default()).unwrap();
+    let mut o = TuneOptions::new();
+    o.backend = Backend::Cpu;
+    o.ga.population = 16;
+    o.ga.generations = 4;
+    let free = tune(&p, &est, &o, None).unwrap();
+    let same = tune(&p, &est, &o, Some(&p)).unwrap();
+    assert_eq!(free.design.weights, same.design.weights);
+    let mut flipped = p.clone();
+    flipped.sys.b = -&flipped.sys.b;
+    flipped.sys.d = -&flipped.sys.d;
+    match tune(&p, &est, &o, Some(&flipped)) {
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                msg.contains("check plant") && msg.contains("unstable"),
+                "{msg}"
+            );
+        }
+        Ok(r) => panic!(
+            "a design for G was accepted on -G: {:?}",
+            r.candidates.iter().map(|c| &c.exact).collect::<Vec<_>>()
+        ),
+    }
 }

@@ -53,7 +53,7 @@ pub struct DesignArgs {
     #[arg(long, default_value_t = 0.02)]
     pub meas_noise: f64,
     /// Random-walk step of the baseline disturbance per sample, fraction of y_max.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.005)]
     pub dist_walk: f64,
     /// Process noise entering with the inputs, fraction of u_max.
     #[arg(long, default_value_t = 0.01)]
@@ -168,7 +168,8 @@ pub fn run(a: DesignArgs) -> anyhow::Result<i32> {
             (d, e, None)
         }
         None => {
-            let r = tune(&problem, &est, &opts).map_err(tune_error)?;
+            let check = LqgProblem::check_of(&plant, dt)?;
+            let r = tune(&problem, &est, &opts, check.as_ref()).map_err(tune_error)?;
             (r.design, r.eval, Some((r.ga, r.candidates)))
         }
     };

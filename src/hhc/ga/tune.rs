@@ -30,7 +30,9 @@ pub struct TuneOptions {
     pub ga: GaOptions,
     /// Fitness definition.
     pub fitness: FitnessParams,
-    /// Candidates re-synthesized in f64 (>= 1).
+    /// Candidates re-synthesized in f64 that must succeed (>= 1): the final population is
+    /// gone through in fitness order until this many designs passed (f64 synthesis, stable
+    /// loop, the check plant's loop stable) or it is exhausted.
     pub resynthesize: usize,
     /// Where the batched fitness runs.
     pub backend: Backend,
@@ -110,11 +112,16 @@ pub fn steady_fitness(
     })
 }
 
-/// Run the GA and return the best f64 design.
+/// Run the GA on `problem` and return the best f64 design. With `check` (the identified full
+/// model of a design made on its reduced plant), a re-synthesized candidate whose loop with the
+/// check plant is unstable is rejected: the steady-state fitness cannot see the closed loop's
+/// margins, and a compensator that is optimal on the reduced plant may destabilize the dynamics
+/// the reduction dropped.
 pub fn tune(
     problem: &LqgProblem,
     est: &Estimator,
     opts: &TuneOptions,
+    check: Option<&LqgProblem>,
 ) -> Result<TuneResult, TuneError> {
     opts.ga.validate("GA options").map_err(LqgError::Input)?;
     if opts.ga.lower.len() != GENES {
@@ -139,8 +146,9 @@ pub fn tune(
     let mut candidates = Vec::new();
     let mut seen: Vec<&Vec<f64>> = Vec::new();
     let mut best: Option<(LqgDesign, Eval)> = None;
+    let mut passed = 0;
     for (genes, f) in &ga.population {
-        if candidates.len() >= opts.resynthesize.max(1) {
+        if passed >= opts.resynthesize.max(1) {
             break;
         }
         if seen.contains(&genes) {
@@ -149,9 +157,31 @@ pub fn tune(
         seen.push(genes);
         let w = Weights::from_genes(&to_array(genes));
         let exact = lqg::design(problem, est, &w)
-            .and_then(|d| steady_fitness(problem, &d, &opts.fitness).map(|e| (d, e)));
+            .and_then(|d| steady_fitness(problem, &d, &opts.fitness).map(|e| (d, e)))
+            .and_then(|(d, e)| match check {
+                None => Ok((d, e)),
+                Some(c) => {
+                    let cl = lqg::closed_loop(c, &d.compensator)?;
+                    let rho = cl
+                        .poles()
+                        .map_err(|e| LqgError::NoSteadyState(format!("check-plant poles: {e}")))?
+                        .iter()
+                        .map(|z| z.norm())
+                        .fold(0.0, f64::max);
+                    if rho < 1.0 {
+                        Ok((d, e))
+                    } else {
+                        Err(LqgError::NoSteadyState(format!(
+                            "the loop with the check plant ({} states) is unstable (spectral \
+                             radius {rho:.4})",
+                            c.sys.nstates()
+                        )))
+                    }
+                }
+            });
         match exact {
             Ok((d, e)) => {
+                passed += 1;
                 if best.as_ref().is_none_or(|(_, b)| e.fitness < b.fitness) {
                     best = Some((d, e));
                 }

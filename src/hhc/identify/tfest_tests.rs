@@ -186,3 +186,34 @@ fn least_squares_matches_the_normal_equations_and_handles_rank_deficiency() {
     assert!((bd[0] - bd[3]).abs() < 1e-8 * bd[0].abs(), "{bd}");
     assert!((&yd - &xd * &bd).norm() < 1e-9 * yd.norm());
 }
+
+/// A channel with nothing to identify (white noise, and a slow ramp that no record-length model
+/// can settle): the fitted poles stay in the identifiable band, decay at least 0.02 per scaled
+/// time unit (a time constant of five records) and at most the Nyquist speed pi / dt, so that
+/// the realization keeps every digit of its eigenvalues. Unbounded, the search drifted to
+/// coefficients of e^40 beside e^-4, whose roots came out on the imaginary axis (a 144-state
+/// UH-60A model then failed the balanced reduction).
+#[test]
+fn poles_stay_in_the_identifiable_band_on_unidentifiable_data() {
+    let dt = 0.0013;
+    let k = 900;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let noise: Vec<f64> = (0..k).map(|_| rng.random_range(-1.0..1.0)).collect();
+    let ramp: Vec<f64> = (0..k).map(|i| 1e3 * i as f64 / k as f64).collect();
+    for (what, y) in [("noise", noise), ("ramp", ramp)] {
+        let fit = tfest_channel(&y, dt, &TfestOptions::default()).unwrap();
+        let slow = 0.02 / fit.t_scale_s;
+        let fast = std::f64::consts::PI / dt;
+        for p in fit.poles() {
+            assert!(p.re.is_finite() && p.im.is_finite(), "{what}: pole {p}");
+            assert!(
+                p.re <= -slow * (1.0 - 1e-6),
+                "{what}: pole {p} decays slower than {slow:.4} 1/s"
+            );
+            assert!(
+                p.norm() <= 2.0 * fast * (1.0 + 1e-6),
+                "{what}: pole {p} faster than the band ({fast:.1} rad/s)"
+            );
+        }
+    }
+}

@@ -134,7 +134,10 @@ impl Weights {
 pub struct NoiseOptions {
     /// Measurement noise on the harmonics, fraction of `y_max` (default 0.02).
     pub meas_noise_rel: f64,
-    /// Random-walk step of the disturbance `d`, fraction of `y_max` (default 0.05).
+    /// Random-walk step of the disturbance `d`, fraction of `y_max` (default 0.005: the
+    /// disturbance estimate, the loop's integral action, then moves over several revolutions,
+    /// as the T-matrix's relaxed update does; at 0.05 every GA design on the UH-60A's 12-state
+    /// reduced plant destabilized its 144-state full model, spectral radius 1.16).
     pub dist_walk_rel: f64,
     /// Process noise entering with the inputs, fraction of `u_max` (default 0.01).
     pub input_noise_rel: f64,
@@ -144,7 +147,7 @@ impl Default for NoiseOptions {
     fn default() -> Self {
         Self {
             meas_noise_rel: 0.02,
-            dist_walk_rel: 0.05,
+            dist_walk_rel: 0.005,
             input_noise_rel: 0.01,
         }
     }
@@ -185,18 +188,42 @@ impl LqgProblem {
     /// The reduced plant of a plant folder, discretized at `sample_time_s` if it is continuous
     /// (for a discrete plant `sample_time_s` must be its own sample time or `None`).
     pub fn from_plant(plant: &Plant, sample_time_s: f64) -> Result<Self, LqgError> {
+        Self::of_model(plant, &plant.reduced, "reduced", sample_time_s)
+    }
+
+    /// The same for the plant folder's full model: the check model of a design made on the
+    /// reduced one ([`crate::hhc::ga::tune::tune`]).
+    pub fn from_plant_full(plant: &Plant, sample_time_s: f64) -> Result<Self, LqgError> {
+        Self::of_model(plant, &plant.full, "full", sample_time_s)
+    }
+
+    /// The check model of [`Self::from_plant_full`] when it can be built at `sample_time_s`:
+    /// None for a full model that is discrete at another sample time (ERA at the data's rate;
+    /// resampling a discrete model is not done).
+    pub fn check_of(plant: &Plant, sample_time_s: f64) -> Result<Option<Self>, LqgError> {
+        match plant.full.dt {
+            Some(dt) if (dt - sample_time_s).abs() > 1e-9 * dt => Ok(None),
+            _ => Self::from_plant_full(plant, sample_time_s).map(Some),
+        }
+    }
+
+    fn of_model(
+        plant: &Plant,
+        model: &StateSpace,
+        which: &str,
+        sample_time_s: f64,
+    ) -> Result<Self, LqgError> {
         if !(sample_time_s.is_finite() && sample_time_s > 0.0) {
             return Err(InputError(format!(
                 "sample time {sample_time_s} s must be finite and > 0"
             ))
             .into());
         }
-        let sys = match plant.reduced.dt {
-            None => plant
-                .reduced
+        let sys = match model.dt {
+            None => model
                 .c2d(sample_time_s)
-                .map_err(synth("c2d of the reduced plant"))?,
-            Some(dt) if (dt - sample_time_s).abs() <= 1e-9 * dt => plant.reduced.clone(),
+                .map_err(synth(&format!("c2d of the {which} plant")))?,
+            Some(dt) if (dt - sample_time_s).abs() <= 1e-9 * dt => model.clone(),
             Some(dt) => {
                 return Err(InputError(format!(
                     "the plant is discrete with dt = {dt} s; the compensator's sample time \

@@ -191,7 +191,8 @@ pub fn study(
     let t_rev = 2.0 * std::f64::consts::PI / exp.omega_rad_s;
     let problem = LqgProblem::from_plant(&plant, t_rev)?;
     let est = lqg::kalman(&problem, &opts.noise)?;
-    let tuned = tune(&problem, &est, &opts.tune)?;
+    let check = LqgProblem::check_of(&plant, t_rev)?;
+    let tuned = tune(&problem, &est, &opts.tune, check.as_ref())?;
     let design = tuned.design;
     let design_file = DesignFile {
         sample_time_s: t_rev,
