@@ -12,7 +12,8 @@
 //!    settled over three revolutions (collective, cyclic ramped on, held);
 //!    then one revolution timed with its Newton iterations per step.
 //!
-//! Run with `RAYON_NUM_THREADS=1` for the one-core figure.
+//! Run with `RAYON_NUM_THREADS=1` for the one-core figure; `HHC_NEWTON_TOL` sets the coupled
+//! rotor's Newton tolerance (default 1e-8) to measure its cost and its effect on the hub loads.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hhc::model::condition::Condition;
@@ -70,8 +71,15 @@ fn coupled_rotor(c: &mut Criterion) {
     let theta0 = 15.54f64.to_radians();
     let u0 = kin.servo_strokes([theta0, 0.0, 0.0]);
     let u = kin.servo_strokes([theta0, 2.09f64.to_radians(), (-1.18f64).to_radians()]);
-    let mut r = AeroelasticRotor::new(&m, &flight_of(&m, &cond), u0, AeroelasticOptions::default())
-        .expect("coupled rotor");
+    let tol: f64 = std::env::var("HHC_NEWTON_TOL")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(AeroelasticOptions::default().newton_tol);
+    let opts = AeroelasticOptions {
+        newton_tol: tol,
+        ..Default::default()
+    };
+    let mut r = AeroelasticRotor::new(&m, &flight_of(&m, &cond), u0, opts).expect("coupled rotor");
     let n = r.steps_per_rev();
     // one revolution of start on the collective (loads ramped on), the cyclic strokes ramped on
     // over the second, then one more revolution to settle
@@ -90,10 +98,25 @@ fn coupled_rotor(c: &mut Criterion) {
     for _ in 0..n {
         r.step().expect("step");
     }
+    let mut fz = Vec::with_capacity(n);
+    for _ in 0..n {
+        r.step().expect("step");
+        fz.push(r.rotor.hub_loads()[2]);
+    }
+    let el = t0.elapsed().as_secs_f64() / 2.0;
+    let (c4, s4) = fz.iter().enumerate().fold((0.0, 0.0), |(c, s), (k, v)| {
+        let a = 8.0 * std::f64::consts::PI * k as f64 / n as f64;
+        (
+            c + 2.0 * v * a.cos() / n as f64,
+            s + 2.0 * v * a.sin() / n as f64,
+        )
+    });
     eprintln!(
-        "coupled rotor at c8513, one revolution ({n} steps of 2 deg): {:.3} s, {:.2} Newton iterations per step",
-        t0.elapsed().as_secs_f64(),
-        (r.newton_iterations - i0) as f64 / n as f64
+        "coupled rotor at c8513, Newton tolerance {tol:e}: {el:.3} s per revolution ({n} steps of 2 deg), \
+         {:.2} Newton iterations per step; last revolution's mean thrust {:.1} N, 4/rev fz {:.2} N",
+        (r.newton_iterations - i0) as f64 / (2 * n) as f64,
+        fz.iter().sum::<f64>() / n as f64,
+        c4.hypot(s4)
     );
 }
 

@@ -96,6 +96,12 @@ pub struct AeroelasticOptions {
     /// Generalized-alpha spectral radius at infinity [0.8]: some numerical damping of the
     /// stiff pitch-link / axial modes.
     pub rho_inf: f64,
+    /// Newton tolerance of a step on the correction, `|dx| / L` and `|dphi|` [1e-8]. Measured
+    /// on the UH-60A at c8513 (4 revolutions from one start, against 1e-11): the hub loads
+    /// differ by at most 2.9e-3 N and 9.0e-4 N m (4e-8 of the thrust) at 1e-8, 0.11 N at 1e-7;
+    /// one revolution costs 1.61 s at 1e-8 (4.0 Newton iterations per step) against 2.21 s at
+    /// 1e-10 (5.6 iterations), one core.
+    pub newton_tol: f64,
 }
 
 impl AeroelasticOptions {
@@ -107,6 +113,12 @@ impl AeroelasticOptions {
                 "azimuth step {d} deg must be in (0, 10] and divide 360"
             )));
         }
+        if !(self.newton_tol > 0.0 && self.newton_tol <= 1e-4) {
+            return Err(crate::error::InputError(format!(
+                "Newton tolerance {} must be in (0, 1e-4]",
+                self.newton_tol
+            )));
+        }
         Ok(())
     }
 }
@@ -116,6 +128,7 @@ impl Default for AeroelasticOptions {
         Self {
             dpsi_deg: 2.0,
             rho_inf: 0.8,
+            newton_tol: 1e-8,
         }
     }
 }
@@ -221,7 +234,8 @@ impl AeroelasticRotor {
         let omega = m.omega_rad_s;
         let steps_per_rev = (360.0 / opts.dpsi_deg).round() as usize;
         let dpsi = 2.0 * PI / steps_per_rev as f64;
-        let integ = Integrator::new(opts.rho_inf, dpsi / omega).map_err(RotorError::from)?;
+        let mut integ = Integrator::new(opts.rho_inf, dpsi / omega).map_err(RotorError::from)?;
+        integ.p.tol = opts.newton_tol;
         let kind = inflow_kind(m)?;
         let inflow_p = InflowParams::new(kind)?;
         let airfoils = SpanAirfoils::from_model(m, &crate::aero::airfoil::by_name)?;
