@@ -408,3 +408,63 @@ fn cms_kind_reduction_reproduces_kept_modes() {
     assert!(d < 1e-8, "{d}");
     assert!(f1 > 1.0, "{f1}");
 }
+
+/// The `design` kind on the UH-60A plant identified by the main job (`data/plants/uh60a_c8513`):
+/// two seeds of a small GA, CPU backend. Each chosen design reduces the vibration of the LTI model
+/// (residual < 1 of the baseline), keeps the HHC amplitude within the 2 deg limit plus the
+/// penalty's slack, and its loop is stable with the reduced **and** the 144-state full model
+/// (the check), written with its GA files; the results table is printed at the end. A plant
+/// folder that does not exist is bad input naming the setting, before any case runs.
+#[test]
+fn design_kind_tunes_stable_designs_on_the_identified_uh60a_plant() {
+    let dir = tempfile::tempdir().unwrap();
+    let plant = concat!(env!("CARGO_MANIFEST_DIR"), "/data/plants/uh60a_c8513");
+    let sweep = dir.path().join("ga.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "study = \"design\"\n[settings.design]\nplant = \"{plant}\"\nga_pop = 16\nga_gens = 4\n\
+             [[axis]]\npath = \"settings.design.seed\"\nvalues = [1, 2]\n"
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = run(&["run", &s(&sweep), "--out", &s(&out), "--backend", "cpu"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("radius_full"),
+        "no results table: {}",
+        text(&o)
+    );
+    let rows = summary(&out);
+    let col = |name: &str| rows[0].iter().position(|h| h == name).unwrap();
+    for r in &rows[1..] {
+        assert_eq!(r[col("status")], "ok", "{r:?}");
+        let v = |name: &str| r[col(name)].parse::<f64>().unwrap();
+        assert!(v("residual") < 1.0, "{r:?}");
+        assert!(v("max_hhc_deg") < 2.5, "{r:?}");
+        assert!(v("radius_reduced") < 1.0 && v("radius_full") < 1.0, "{r:?}");
+        assert!(v("evaluations") >= 16.0 * 4.0, "{r:?}");
+    }
+    for case in ["0000", "0001"] {
+        for f in [
+            "design.toml",
+            "ga_history.csv",
+            "ga_candidates.csv",
+            "ga_convergence.svg",
+        ] {
+            assert!(out.join("cases").join(case).join(f).is_file(), "{case}/{f}");
+        }
+    }
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "study = \"design\"\n[settings.design]\nplant = \"no/such/plant\"\n",
+    )
+    .unwrap();
+    let bad_out = dir.path().join("bad_out");
+    let o = run(&["run", &s(&bad), "--out", &s(&bad_out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("settings.design.plant"), "{}", text(&o));
+    assert!(!bad_out.join("cases").join("0000").exists());
+}

@@ -213,4 +213,8 @@ fn shipped_rotor_sweeps_are_valid() {
     assert!(main
         .columns
         .contains(&"closed_loop_fz_reduction_pct".to_string()));
+    // the GA weight study reads the plant folder the main job identified (checked per case)
+    let ga = load("ga_weights.toml");
+    assert_eq!(ga.cases.len(), 20);
+    assert!(ga.columns.contains(&"radius_full".to_string()));
 }

@@ -10,11 +10,9 @@
 use super::{compute_error, BackendArg};
 use hhc::error::bad_input;
 use hhc::hhc::ga::tune::{tune, TuneError, TuneOptions};
-use hhc::hhc::ga::GenerationStats;
 use hhc::hhc::lqg::{self, DesignFile, LqgProblem, NoiseOptions, Weights};
 use hhc::hhc::plant::Plant;
-use hhc::report::svg::{Panel, Series};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct DesignArgs {
@@ -67,41 +65,6 @@ fn tune_error(e: TuneError) -> anyhow::Error {
         TuneError::Compute(c) => compute_error(c),
         other => anyhow::Error::new(other),
     }
-}
-
-fn history_csv(path: &Path, h: &[GenerationStats]) -> anyhow::Result<()> {
-    hhc::io::write_atomic(path, |w| {
-        writeln!(w, "generation,best,mean,evaluations")?;
-        for s in h {
-            writeln!(
-                w,
-                "{},{:e},{:e},{}",
-                s.generation, s.best, s.mean, s.evaluations
-            )?;
-        }
-        Ok(())
-    })
-}
-
-fn convergence_svg(path: &Path, h: &[GenerationStats]) -> anyhow::Result<()> {
-    let line = |label: &str, f: &dyn Fn(&GenerationStats) -> f64, dashed| Series {
-        label: label.into(),
-        points: h
-            .iter()
-            .map(|s| (s.generation as f64, f(s).log10()))
-            .collect(),
-        dashed,
-    };
-    let panel = Panel {
-        title: "GA convergence (LQG weights)".into(),
-        x_label: "generation".into(),
-        y_label: "log10 fitness (-)".into(),
-        series: vec![
-            line("best", &|s| s.best, false),
-            line("mean", &|s| s.mean, true),
-        ],
-    };
-    hhc::report::svg::write(&[panel], path)
 }
 
 pub fn run(a: DesignArgs) -> anyhow::Result<i32> {
@@ -203,30 +166,7 @@ pub fn run(a: DesignArgs) -> anyhow::Result<i32> {
         .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", a.out.display()))?;
     lqg::write_design(&a.out, &meta, &design)?;
     if let Some((ga, cands)) = &ga {
-        history_csv(&a.out.join("ga_history.csv"), &ga.history)?;
-        convergence_svg(&a.out.join("ga_convergence.svg"), &ga.history)?;
-        hhc::io::write_atomic(a.out.join("ga_candidates.csv"), |w| {
-            write!(w, "rank,ga_fitness,exact_fitness,residual,max_amp_deg")?;
-            for i in 1..=6 {
-                write!(w, ",alpha_{i}")?;
-            }
-            for i in 1..=6 {
-                write!(w, ",beta_{i}")?;
-            }
-            writeln!(w)?;
-            for (k, c) in cands.iter().enumerate() {
-                let (f, r, m) = match &c.exact {
-                    Ok(e) => (e.fitness, e.residual, e.max_amp_rad.to_degrees()),
-                    Err(_) => (f64::NAN, f64::NAN, f64::NAN),
-                };
-                write!(w, "{},{:e},{:e},{:e},{:e}", k + 1, c.ga_fitness, f, r, m)?;
-                for v in c.weights.alpha.iter().chain(&c.weights.beta) {
-                    write!(w, ",{v:e}")?;
-                }
-                writeln!(w)?;
-            }
-            Ok(())
-        })?;
+        hhc::hhc::ga::output::write_tuning(&a.out, &ga.history, cands)?;
     }
     println!(
         "design: residual {:.4e} of the baseline, max HHC amplitude {:.3} deg, fitness {:.4e}; \

@@ -181,7 +181,40 @@ pub fn run(a: RunArgs) -> anyhow::Result<i32> {
         plots.len(),
         opts.out.display()
     );
+    print_results(&opts.out.join(hhc::sweep::summary::SUMMARY));
     Ok(if o.failed > 0 { 1 } else { 0 })
+}
+
+/// Most cases whose results are printed as a table at the end (more: see summary.csv).
+const PRINT_CASES: usize = 8;
+
+/// Print the summary's results, a row per column and a column per case, for a small sweep.
+fn print_results(path: &std::path::Path) {
+    let Ok((header, rows)) = hhc::sweep::summary::read(path) else {
+        return;
+    };
+    if rows.is_empty() || rows.len() > PRINT_CASES {
+        return;
+    }
+    let width = header.iter().map(|h| h.len()).max().unwrap_or(0);
+    let cell = |v: &str| match v.parse::<f64>() {
+        Ok(x) if x.is_finite() && x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-3) => {
+            format!("{x:>12.4e}")
+        }
+        Ok(x) => format!("{x:>12.4}"),
+        Err(_) => format!("{v:>12}"),
+    };
+    println!();
+    for (i, h) in header.iter().enumerate() {
+        if h == "error" && rows.iter().all(|r| r.get(i).is_none_or(|v| v.is_empty())) {
+            continue;
+        }
+        let cells: Vec<String> = rows
+            .iter()
+            .map(|r| cell(r.get(i).map_or("", |v| v.as_str())))
+            .collect();
+        println!("{h:<width$}  {}", cells.join(" "));
+    }
 }
 
 pub fn merge(a: MergeArgs) -> anyhow::Result<i32> {

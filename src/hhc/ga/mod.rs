@@ -17,6 +17,7 @@
 //! - [`tune`]: the LQG weight search over `log10(alpha_1..6, beta_1..6)` with the batched
 //!   fitness of `compute::ga_fitness` and the f64 re-synthesis of the best candidates.
 
+pub mod output;
 pub mod tune;
 
 use crate::error::InputError;

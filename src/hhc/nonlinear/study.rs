@@ -11,7 +11,9 @@ use super::control::{self, run_controller, ControlRun, Controller, RunOptions};
 use super::experiment::{run_experiment, Experiment, ExperimentOptions};
 use super::{rotor_err, NonlinearError};
 use crate::hhc::conversion::{HhcConversion, SwashplateKinematics};
-use crate::hhc::ga::tune::{tune, TuneOptions};
+use crate::hhc::ga::output::write_tuning;
+use crate::hhc::ga::tune::{tune, Candidate, TuneOptions};
+use crate::hhc::ga::GenerationStats;
 use crate::hhc::identify::fit::write_identification;
 use crate::hhc::identify::tfest::TfestOptions;
 use crate::hhc::identify::Method;
@@ -160,6 +162,8 @@ pub struct Summary {
     pub design: LqgDesign,
     /// Its design-file metadata.
     pub design_file: DesignFile,
+    /// The GA's history and re-synthesized candidates.
+    pub tuning: (Vec<GenerationStats>, Vec<Candidate>),
     /// Open loop, closed loop, T-matrix.
     pub runs: Vec<ControlRun>,
 }
@@ -193,6 +197,7 @@ pub fn study(
     let est = lqg::kalman(&problem, &opts.noise)?;
     let check = LqgProblem::check_of(&plant, t_rev)?;
     let tuned = tune(&problem, &est, &opts.tune, check.as_ref())?;
+    let tuning = (tuned.ga.history, tuned.candidates);
     let design = tuned.design;
     let design_file = DesignFile {
         sample_time_s: t_rev,
@@ -240,13 +245,14 @@ pub fn study(
         plant,
         design,
         design_file,
+        tuning,
         runs,
     })
 }
 
 /// Write `dir/responses/` (the experiment, input of `hhc identify --from-responses`),
 /// `dir/plant/` (plant folder with the fit report and the identified-vs-nonlinear step
-/// responses), `dir/design/` (design folder) and the run files into `dir`.
+/// responses), `dir/design/` (design folder with the GA's history, candidates and convergence) and the run files into `dir`.
 pub fn write_study(dir: &Path, s: &Summary) -> anyhow::Result<()> {
     s.experiment.write_responses(&dir.join("responses"))?;
     write_identification(&dir.join("plant"), &s.plant, &s.experiment.data)?;
@@ -255,5 +261,6 @@ pub fn write_study(dir: &Path, s: &Summary) -> anyhow::Result<()> {
     let mut meta = s.design_file.clone();
     meta.plant = dir.join("plant").display().to_string();
     lqg::write_design(&ddir, &meta, &s.design)?;
+    write_tuning(&ddir, &s.tuning.0, &s.tuning.1)?;
     super::output::write_runs(dir, &s.runs)
 }

@@ -3,6 +3,7 @@
 
 pub mod aero_rotor;
 pub mod cms;
+pub mod design;
 pub mod echo;
 pub mod fan;
 pub mod hhc;
