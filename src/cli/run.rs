@@ -198,7 +198,8 @@ fn print_results(path: &std::path::Path) {
     }
     let width = header.iter().map(|h| h.len()).max().unwrap_or(0);
     let cell = |v: &str| match v.parse::<f64>() {
-        Ok(x) if x.is_finite() && x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-3) => {
+        Ok(x) if x.fract() == 0.0 && x.abs() < 1e6 => format!("{x:>12}"),
+        Ok(x) if x.is_finite() && (x.abs() >= 1e6 || x.abs() < 1e-3) => {
             format!("{x:>12.4e}")
         }
         Ok(x) => format!("{x:>12.4}"),
