@@ -15,7 +15,7 @@ use std::time::Duration;
 fn bench_fitness(c: &mut Criterion) {
     let p = lagged_plant(0.05, 3).unwrap();
     let est = kalman(&p, &NoiseOptions::default()).unwrap();
-    let data = fitness_plant(&p, &est).unwrap();
+    let data = fitness_plant(&p, &est, None).unwrap();
     let prm = FitnessParams::default();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
     let genes: Vec<[f64; GENES]> = (0..1024)

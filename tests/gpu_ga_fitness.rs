@@ -80,7 +80,7 @@ fn plants() -> Vec<(&'static str, PlantData<f64>)> {
         ("random12", random_problem(12, 5, 1.0, 0.2).unwrap()),
     ] {
         let est = kalman(&p, &NoiseOptions::default()).unwrap();
-        v.push((name, fitness_plant(&p, &est).unwrap()));
+        v.push((name, fitness_plant(&p, &est, None).unwrap()));
     }
     v
 }

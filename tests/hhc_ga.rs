@@ -48,7 +48,7 @@ fn ga_finds_the_minimum_of_a_shifted_sphere() {
 fn lqg_fitness() -> impl Fn(&[Vec<f64>]) -> Result<Vec<f64>, Infallible> {
     let p = lagged_plant(0.05, 3).unwrap();
     let est = kalman(&p, &NoiseOptions::default()).unwrap();
-    let data = fitness_plant(&p, &est).unwrap();
+    let data = fitness_plant(&p, &est, None).unwrap();
     let prm = FitnessParams::default();
     move |batch| {
         let g: Vec<[f64; GENES]> = batch
@@ -193,5 +193,54 @@ fn candidates_unstable_on_the_check_plant_are_rejected() {
             "a design for G was accepted on -G: {:?}",
             r.candidates.iter().map(|c| &c.exact).collect::<Vec<_>>()
         ),
+    }
+}
+
+/// The fitness on a separate truth plant (`PlantData::truth`): with the design plant itself as
+/// the truth the loop is the same loop, so the f64 fitness equals the plain one to round-off
+/// (measured: bit-identical); with the design plant's gain reversed as the truth every candidate's
+/// integral action pushes the wrong way, and no loop keeps the residual below the baseline.
+#[test]
+fn fitness_on_a_truth_plant() {
+    use hhc::compute::ga_fitness::{evaluate_f64, TruthPlant};
+    let p = lagged_plant(0.05, 3).unwrap();
+    let est = kalman(&p, &NoiseOptions::default()).unwrap();
+    let plain = fitness_plant(&p, &est, None).unwrap();
+    let same = fitness_plant(&p, &est, Some(&p)).unwrap();
+    assert!(same.truth.is_some());
+    let prm = FitnessParams::default();
+    let genes: Vec<[f64; GENES]> = (0..16)
+        .map(|k| std::array::from_fn(|i| ((k * 7 + i * 3) % 11) as f64 * 0.4 - 2.0))
+        .collect();
+    let a = evaluate_f64(&plain, &prm, &genes);
+    let b = evaluate_f64(&same, &prm, &genes);
+    let mut compared = 0;
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.ok, y.ok);
+        if x.ok {
+            compared += 1;
+            let e = (x.fitness - y.fitness).abs() / x.fitness.abs().max(1e-300);
+            assert!(e < 1e-12, "{x:?} vs {y:?}");
+        }
+    }
+    assert!(compared >= 8, "only {compared} candidates synthesized");
+    let mut flipped = plain.clone();
+    let t = TruthPlant::from_dense(
+        plain.n,
+        &plain.a,
+        plain.b.iter().map(|v| -v).collect(),
+        plain.c.clone(),
+        plain.d.iter().map(|v| -v).collect(),
+    );
+    flipped.truth = Some(t);
+    for (x, y) in a.iter().zip(evaluate_f64(&flipped, &prm, &genes)) {
+        if x.ok && x.residual < 1.0 {
+            assert!(
+                !y.ok || y.residual > 1.0,
+                "reversed truth kept residual {} (design plant: {})",
+                y.residual,
+                x.residual
+            );
+        }
     }
 }

@@ -365,6 +365,10 @@ pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENE
     let Some((kx, kd)) = gains(p, &q, &r, prm.sda_iters as usize) else {
         return fail;
     };
+    if let Some(t) = &p.truth {
+        let (acc, amp) = simulate_on_truth(p, t, &kx, &kd, prm);
+        return finish(p, prm, acc, amp, fail);
+    }
     let n = p.n;
     let at = transpose(&p.a, n, n);
     let mut x = vec![T::ZERO; n];
@@ -455,6 +459,20 @@ pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENE
             }
         }
     }
+    finish(p, prm, acc, amp, fail)
+}
+
+/// The fitness from the window's sum of squared normalized outputs `acc` and the largest
+/// amplitude of each harmonic pair `amp`.
+fn finish<T: Real>(
+    p: &PlantData<T>,
+    prm: &FitnessParams,
+    acc: T,
+    amp: [T; NU / 2],
+    fail: Eval,
+) -> Eval {
+    let steps = prm.steps as usize;
+    let start = steps.saturating_sub(prm.window as usize);
     let mut base = T::ZERO;
     for i in 0..NY {
         let v = p.y0[i] / p.y_scale[i];
@@ -478,4 +496,108 @@ pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENE
         max_amp_rad: max_amp,
         ok: true,
     }
+}
+
+/// The closed loop of the compensator (predictor on the design plant `p`) with the truth plant
+/// `t` (sparse `A`): the window's sum of squared normalized outputs and the largest amplitude of
+/// each harmonic pair. The same sequence as the design-plant loop of [`evaluate`]: command from
+/// the predicted state, outputs of the truth, innovation against the prediction, updates.
+fn simulate_on_truth<T: Real>(
+    p: &PlantData<T>,
+    t: &super::TruthPlant<T>,
+    kx: &[T],
+    kd: &[T],
+    prm: &FitnessParams,
+) -> (T, [T; NU / 2]) {
+    let (n, nt) = (p.n, t.n);
+    let at = transpose(&p.a, n, n);
+    let mut xt = vec![T::ZERO; nt];
+    let mut xtn = vec![T::ZERO; nt];
+    let mut zx = vec![T::ZERO; n];
+    let mut zxn = vec![T::ZERO; n];
+    let mut zd = [T::ZERO; NY];
+    let mut acc = T::ZERO;
+    let mut amp = [T::ZERO; NU / 2];
+    let steps = prm.steps as usize;
+    let start = steps.saturating_sub(prm.window as usize);
+    for k in 0..steps {
+        let mut u = [T::ZERO; NU];
+        for (i, ui) in u.iter_mut().enumerate() {
+            let mut s = T::ZERO;
+            for j in 0..n {
+                s += kx[i * n + j] * zx[j];
+            }
+            for j in 0..NY {
+                s += kd[i * NY + j] * zd[j];
+            }
+            *ui = -s;
+        }
+        let mut y = [T::ZERO; NY];
+        let mut e = [T::ZERO; NY];
+        for i in 0..NY {
+            let mut sy = p.y0[i];
+            for j in 0..nt {
+                sy += t.c[i * nt + j] * xt[j];
+            }
+            let mut sz = zd[i];
+            for j in 0..n {
+                sz += p.c[i * n + j] * zx[j];
+            }
+            for j in 0..NU {
+                sy += t.d[i * NU + j] * u[j];
+                sz += p.d[i * NU + j] * u[j];
+            }
+            y[i] = sy;
+            e[i] = sy - sz;
+        }
+        for i in 0..nt {
+            let mut s = T::ZERO;
+            for q in t.a_rows[i]..t.a_rows[i + 1] {
+                s += t.a_vals[q] * xt[t.a_cols[q]];
+            }
+            for j in 0..NU {
+                s += t.b[i * NU + j] * u[j];
+            }
+            xtn[i] = s;
+        }
+        zxn.fill(T::ZERO);
+        for j in 0..n {
+            let zj = zx[j];
+            for (zo, a) in zxn.iter_mut().zip(&at[j * n..(j + 1) * n]) {
+                *zo += *a * zj;
+            }
+        }
+        for i in 0..n {
+            let mut sz = zxn[i];
+            for j in 0..NU {
+                sz += p.b[i * NU + j] * u[j];
+            }
+            for j in 0..NY {
+                sz += p.l[i * NY + j] * e[j];
+            }
+            zxn[i] = sz;
+        }
+        for i in 0..NY {
+            let mut s = zd[i];
+            for j in 0..NY {
+                s += p.l[(n + i) * NY + j] * e[j];
+            }
+            zd[i] = s;
+        }
+        std::mem::swap(&mut xt, &mut xtn);
+        std::mem::swap(&mut zx, &mut zxn);
+        if k >= start {
+            for i in 0..NY {
+                let v = y[i] / p.y_scale[i];
+                acc += v * v;
+            }
+            for (j, a) in amp.iter_mut().enumerate() {
+                let v = (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]).sqrt();
+                if v > *a {
+                    *a = v;
+                }
+            }
+        }
+    }
+    (acc, amp)
 }

@@ -15,7 +15,9 @@
 //!    optimum `u* = -M y0`; derivation in `docs/hhc.md`);
 //! 3. runs the closed loop of the plant and the LQG compensator (Kalman predictor gain `L` on the
 //!    augmented state `[x; d]`, shared by all candidates because it does not depend on the
-//!    weights) from rest for `steps` samples;
+//!    weights) from rest for `steps` samples — on the design plant, or, when
+//!    [`PlantData::truth`] is given, on that plant (the compensator's predictor still runs on the
+//!    design plant: a design on the reduced model judged on the full one; CPU kernels only);
 //! 4. reduces it to the fitness
 //!    `J = mean_window(sum_i (y_i / y_max_i)^2) / sum_i (y0_i / y_max_i)^2
 //!         + amp_penalty * sum_pairs max(0, a_j / a_lim - 1)`,
@@ -68,6 +70,105 @@ pub struct PlantData<T> {
     pub y_scale: [T; NY],
     /// Input normalization `u_max` (rad), > 0.
     pub u_scale: [T; NU],
+    /// The plant the closed loop is simulated on, when it is not the design plant (the
+    /// identified full model of a design made on its reduction); `None`: the design plant.
+    pub truth: Option<TruthPlant<T>>,
+}
+
+/// A simulation ("truth") plant `x[k+1] = A x + B u`, `y = C x + D u + y0` with `A` sparse (CSR:
+/// the identified full model is block-diagonal, 4 x 4 blocks per channel), `B`, `C`, `D` dense
+/// row-major. Only the f32 CPU kernel and the f64 reference simulate it (the shader does not).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TruthPlant<T> {
+    /// Number of states.
+    pub n: usize,
+    /// Row pointers of `A` (n + 1 entries, from 0 to the number of nonzeros).
+    pub a_rows: Vec<usize>,
+    /// Column of each nonzero of `A`.
+    pub a_cols: Vec<usize>,
+    /// Value of each nonzero of `A`.
+    pub a_vals: Vec<T>,
+    /// `B`, n x 6.
+    pub b: Vec<T>,
+    /// `C`, 6 x n.
+    pub c: Vec<T>,
+    /// `D`, 6 x 6.
+    pub d: Vec<T>,
+}
+
+impl TruthPlant<f64> {
+    /// From dense row-major `A` (n x n), `B`, `C`, `D`: the exact zeros of `A` are dropped.
+    pub fn from_dense(n: usize, a: &[f64], b: Vec<f64>, c: Vec<f64>, d: Vec<f64>) -> Self {
+        let mut a_rows = Vec::with_capacity(n + 1);
+        let (mut a_cols, mut a_vals) = (Vec::new(), Vec::new());
+        a_rows.push(0);
+        for i in 0..n {
+            for j in 0..n {
+                let v = a.get(i * n + j).copied().unwrap_or(f64::NAN);
+                if v != 0.0 {
+                    a_cols.push(j);
+                    a_vals.push(v);
+                }
+            }
+            a_rows.push(a_cols.len());
+        }
+        Self {
+            n,
+            a_rows,
+            a_cols,
+            a_vals,
+            b,
+            c,
+            d,
+        }
+    }
+
+    fn cast<T: Real>(&self) -> TruthPlant<T> {
+        let v = |x: &[f64]| x.iter().map(|&e| T::from_f64(e)).collect::<Vec<T>>();
+        TruthPlant {
+            n: self.n,
+            a_rows: self.a_rows.clone(),
+            a_cols: self.a_cols.clone(),
+            a_vals: v(&self.a_vals),
+            b: v(&self.b),
+            c: v(&self.c),
+            d: v(&self.d),
+        }
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        let n = self.n;
+        let nnz = self.a_vals.len();
+        let rows_ok = self.a_rows.len() == n + 1
+            && self.a_rows.first() == Some(&0)
+            && self.a_rows.last() == Some(&nnz)
+            && self.a_rows.windows(2).all(|w| w[0] <= w[1]);
+        if !rows_ok || self.a_cols.len() != nnz || self.a_cols.iter().any(|&j| j >= n) {
+            return Err(format!(
+                "truth plant: the sparse A is not a valid {n} x {n} CSR matrix"
+            ));
+        }
+        for (name, v, len) in [
+            ("truth B", &self.b, n * NU),
+            ("truth C", &self.c, NY * n),
+            ("truth D", &self.d, NY * NU),
+        ] {
+            if v.len() != len {
+                return Err(format!("{name}: {} entries, {len} expected", v.len()));
+            }
+        }
+        if self
+            .a_vals
+            .iter()
+            .chain(&self.b)
+            .chain(&self.c)
+            .chain(&self.d)
+            .any(|x| !x.is_finite())
+        {
+            return Err("truth plant: an entry is not finite".into());
+        }
+        Ok(())
+    }
 }
 
 impl PlantData<f64> {
@@ -87,6 +188,7 @@ impl PlantData<f64> {
             y0: a6(&self.y0),
             y_scale: a6(&self.y_scale),
             u_scale: a6(&self.u_scale),
+            truth: self.truth.as_ref().map(|t| t.cast()),
         }
     }
 
@@ -120,7 +222,10 @@ impl PlantData<f64> {
         {
             return Err("y_max and u_max entries must be finite and > 0".into());
         }
-        Ok(())
+        match &self.truth {
+            Some(t) => t.validate(),
+            None => Ok(()),
+        }
     }
 }
 
@@ -226,7 +331,7 @@ pub fn evaluate_f64(
 }
 
 /// Evaluate on the backend: the shader when a GPU is resolved and the plant fits it
-/// ([`gpu::MAX_STATES`]), else the f32 CPU kernel. `auto` falls back to the CPU on a GPU failure
+/// ([`gpu::MAX_STATES`], no truth plant), else the f32 CPU kernel. `auto` falls back to the CPU on a GPU failure
 /// (with a warning); `gpu` reports it.
 pub fn evaluate(
     backend: Backend,
@@ -235,7 +340,7 @@ pub fn evaluate(
     genes: &[[f64; GENES]],
 ) -> Result<Vec<Eval>, ComputeError> {
     match crate::compute::resolve(backend)? {
-        Resolved::Gpu(ctx) if plant.n <= gpu::MAX_STATES => {
+        Resolved::Gpu(ctx) if plant.n <= gpu::MAX_STATES && plant.truth.is_none() => {
             match gpu::evaluate(ctx, plant, prm, genes) {
                 Ok(v) => Ok(v),
                 Err(e) if backend == Backend::Auto => {
@@ -244,6 +349,13 @@ pub fn evaluate(
                 }
                 Err(e) => Err(e),
             }
+        }
+        Resolved::Gpu(_) if backend == Backend::Gpu && plant.truth.is_some() => {
+            Err(ComputeError::Gpu(
+                "the GA fitness shader simulates the design plant only: a fitness on a separate \
+                 truth plant (the full-model check) runs on the CPU (--backend cpu or auto)"
+                    .into(),
+            ))
         }
         Resolved::Gpu(_) if backend == Backend::Gpu => Err(ComputeError::Gpu(format!(
             "the GA fitness shader takes at most {} plant states, the plant has {}",

@@ -113,10 +113,10 @@ pub fn steady_fitness(
 }
 
 /// Run the GA on `problem` and return the best f64 design. With `check` (the identified full
-/// model of a design made on its reduced plant), a re-synthesized candidate whose loop with the
-/// check plant is unstable is rejected: the steady-state fitness cannot see the closed loop's
-/// margins, and a compensator that is optimal on the reduced plant may destabilize the dynamics
-/// the reduction dropped.
+/// model of a design made on its reduced plant) the batched fitness simulates each candidate's
+/// loop on the check plant (the gains still come from `problem`; CPU kernels only), so that the
+/// GA is steered by the loop with the dynamics the reduction dropped, and a re-synthesized
+/// candidate whose loop with the check plant is unstable is rejected.
 pub fn tune(
     problem: &LqgProblem,
     est: &Estimator,
@@ -134,7 +134,7 @@ pub fn tune(
     opts.fitness
         .validate()
         .map_err(|m| LqgError::Input(crate::error::InputError(format!("GA fitness: {m}"))))?;
-    let data = lqg::fitness_plant(problem, est)?;
+    let data = lqg::fitness_plant(problem, est, check)?;
     let ga = minimize(
         &opts.ga,
         |batch: &[Vec<f64>]| -> Result<Vec<f64>, ComputeError> {

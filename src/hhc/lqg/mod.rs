@@ -566,10 +566,13 @@ pub fn steady_state(
     Ok((y, u))
 }
 
-/// The kernel data of `compute::ga_fitness` for this problem and estimator.
+/// The kernel data of `compute::ga_fitness` for this problem and estimator; with `truth` (a
+/// plant of the same inputs, outputs and sample time, e.g. [`LqgProblem::check_of`]) the closed
+/// loop of the fitness runs on it.
 pub fn fitness_plant(
     problem: &LqgProblem,
     est: &Estimator,
+    truth: Option<&LqgProblem>,
 ) -> Result<crate::compute::ga_fitness::PlantData<f64>, LqgError> {
     let (p, g0) = problem.dc()?;
     let rows = |m: &DMatrix<f64>| m.transpose().as_slice().to_vec();
@@ -586,5 +589,14 @@ pub fn fitness_plant(
         y0: problem.y0,
         y_scale: problem.y_max,
         u_scale: problem.u_max_rad,
+        truth: truth.map(|t| {
+            crate::compute::ga_fitness::TruthPlant::from_dense(
+                t.sys.nstates(),
+                &rows(&t.sys.a),
+                rows(&t.sys.b),
+                rows(&t.sys.c),
+                rows(&t.sys.d),
+            )
+        }),
     })
 }
