@@ -55,9 +55,13 @@ pub struct ControlArgs {
     /// Revolutions allowed for the trim.
     #[arg(long, default_value_t = 40)]
     pub max_trim_revs: usize,
-    /// Revolutions under control (>= 2).
-    #[arg(long, default_value_t = 12)]
+    /// Most revolutions under control (>= 2); a run stops earlier once steady.
+    #[arg(long, default_value_t = 40)]
     pub revs: usize,
+    /// Steady criterion: largest change of a component's N/rev pair between two checks,
+    /// fraction of its baseline amplitude, in [0, 1) (0: run all --revs).
+    #[arg(long, default_value_t = 0.002)]
+    pub steady_tol: f64,
     /// Ramp of each input change (fraction of a revolution, 0..1).
     #[arg(long, default_value_t = 0.25)]
     pub ramp_revs: f64,
@@ -106,6 +110,7 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
     }
     let opts = RunOptions {
         revs: a.revs,
+        steady_tol: a.steady_tol,
         ramp_revs: a.ramp_revs,
         sampling: Sampling::PerRevolution,
         meas_noise_rel: a.meas_noise,
@@ -116,7 +121,7 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
     };
     opts.validate().map_err(|e| {
         bad_input(format!(
-            "--revs/--ramp-revs/--meas-noise/--update-every-revs: {e}"
+            "--revs/--steady-tol/--ramp-revs/--meas-noise/--update-every-revs: {e}"
         ))
     })?;
     let (dmeta, compensator) = read_design(&a.design)?;
@@ -194,7 +199,7 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
     for c in controllers {
         let name = c.name();
         eprintln!(
-            "{name}: {} revolutions  [{:.0} s]",
+            "{name}: up to {} revolutions, until steady  [{:.0} s]",
             a.revs,
             t0.elapsed().as_secs_f64()
         );

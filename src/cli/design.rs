@@ -56,6 +56,10 @@ pub struct DesignArgs {
     /// Process noise entering with the inputs, fraction of u_max.
     #[arg(long, default_value_t = 0.01)]
     pub input_noise: f64,
+    /// Weight of the dc sensitivity in the GA's objective (the mean residual ratio for a
+    /// disturbance of random direction), >= 0; 0 (default): the residual for the baseline only.
+    #[arg(long, default_value_t = 0.0)]
+    pub sensitivity_weight: f64,
     #[command(flatten)]
     pub backend: BackendArg,
 }
@@ -85,6 +89,12 @@ pub fn run(a: DesignArgs) -> anyhow::Result<i32> {
         return Err(bad_input(format!(
             "--gene-min {} / --gene-max {}: need finite bounds with min < max",
             a.gene_min, a.gene_max
+        )));
+    }
+    if !(a.sensitivity_weight.is_finite() && a.sensitivity_weight >= 0.0) {
+        return Err(bad_input(format!(
+            "--sensitivity-weight {}: must be finite and >= 0",
+            a.sensitivity_weight
         )));
     }
     let noise = NoiseOptions {
@@ -123,6 +133,7 @@ pub fn run(a: DesignArgs) -> anyhow::Result<i32> {
     opts.ga.upper = vec![a.gene_max; 12];
     opts.fitness.amp_limit_rad = a.ga_amp_limit_deg.to_radians();
     opts.backend = a.backend.backend;
+    opts.sensitivity_weight = a.sensitivity_weight;
 
     let (design, eval, ga) = match fixed {
         Some(w) => {

@@ -3,6 +3,18 @@
 //! `resynthesize` distinct candidates of the final population designed again in f64 with
 //! `src/control` ([`lqg::design`]) and ranked by their exact closed-loop steady state
 //! ([`steady_fitness`]); only the winner's f64 gains are returned.
+//!
+//! **Objective.** The batched kernel's fitness (the residual ratio of the loop for the
+//! identified baseline `y0`, plus the amplitude penalty) plus `sensitivity_weight` times the
+//! design's **dc sensitivity** ([`DcSensitivity`]): the mean residual ratio of the steady loop
+//! for a disturbance of random direction, `|S_n|_F^2 / 6` with
+//! `S_n = Y^-1 (I - G0 M) Y`, `M = (G0'QG0 + R)^-1 G0'Q`, `Y = diag(y_max)`. Without it a plant
+//! whose baseline the model cancels exactly with a few inputs leaves the GA free to switch the
+//! other inputs off (large beta) and to starve outputs of weight (small alpha): a perfect score
+//! on the model, and on the rotor, whose baseline is not the model's, the residual lands in the
+//! directions left uncontrolled (the UH-60A main job: mx at 87 % with alpha = 0.007 on mx_s).
+//! The term is cheap (6 x 6, f64, on the CPU for every backend) and rewards designs that reject
+//! a disturbance in every output direction.
 
 use super::{minimize, GaOptions, GaResult};
 use crate::compute::ga_fitness::{self, Eval, FitnessParams, GENES};
@@ -36,6 +48,9 @@ pub struct TuneOptions {
     pub resynthesize: usize,
     /// Where the batched fitness runs.
     pub backend: Backend,
+    /// Weight of the dc sensitivity in the objective (module docs), >= 0 [0: off; 1 counts the
+    /// baseline's residual ratio and that of a random direction alike].
+    pub sensitivity_weight: f64,
 }
 
 impl TuneOptions {
@@ -47,6 +62,7 @@ impl TuneOptions {
             fitness: FitnessParams::default(),
             resynthesize: 8,
             backend: Backend::Auto,
+            sensitivity_weight: 0.0,
         }
     }
 }
@@ -79,6 +95,53 @@ pub struct TuneResult {
     pub ga: GaResult,
     /// Every re-synthesized candidate, in GA order.
     pub candidates: Vec<Candidate>,
+}
+
+/// The dc sensitivity of the weights' steady loop on a plant (module docs): the mean over
+/// random unit disturbance directions (normalized by `y_max`) of the squared residual ratio,
+/// `|Y^-1 (I - G0 M) Y|_F^2 / 6`, 0 when every direction is cancelled, 1 when none is.
+#[derive(Debug, Clone)]
+pub struct DcSensitivity {
+    /// Normalized dc gain `Y^-1 G0 U` (`U = diag(u_max)`), 6 x 6.
+    g0_n: nalgebra::Matrix6<f64>,
+}
+
+impl DcSensitivity {
+    /// From a design problem (its dc gain and normalizations).
+    pub fn new(problem: &LqgProblem) -> Result<Self, LqgError> {
+        let (_, g0) = problem.dc()?;
+        Ok(Self::from_dc(&g0, &problem.y_max, &problem.u_max_rad))
+    }
+
+    /// From a dc gain `g0` (6 x 6, N or N m per rad) and the normalizations.
+    pub fn from_dc(g0: &nalgebra::DMatrix<f64>, y_max: &[f64; 6], u_max: &[f64; 6]) -> Self {
+        Self {
+            g0_n: nalgebra::Matrix6::from_fn(|i, j| g0[(i, j)] * u_max[j] / y_max[i]),
+        }
+    }
+
+    /// `|S_n|_F^2 / 6` for weights `w`; infinite when `G0'QG0 + R` is singular. In normalized
+    /// units `Q = diag(alpha^2)`, `R = diag(beta^2)`, so `S_n = I - G (G'QG + R)^-1 G'Q`.
+    pub fn of(&self, w: &Weights) -> f64 {
+        let g = &self.g0_n;
+        let q = nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::from_fn(|i, _| {
+            w.alpha[i] * w.alpha[i]
+        }));
+        let r = nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::from_fn(|i, _| {
+            w.beta[i] * w.beta[i]
+        }));
+        let gtq = g.transpose() * q;
+        let Some(m) = (gtq * g + r).lu().solve(&gtq) else {
+            return f64::INFINITY;
+        };
+        let s = nalgebra::Matrix6::identity() - g * m;
+        let v = s.norm_squared() / 6.0;
+        if v.is_finite() {
+            v
+        } else {
+            f64::INFINITY
+        }
+    }
 }
 
 /// Exact fitness of a design from the closed-loop steady state (same definition as the kernel's
@@ -134,13 +197,36 @@ pub fn tune(
     opts.fitness
         .validate()
         .map_err(|m| LqgError::Input(crate::error::InputError(format!("GA fitness: {m}"))))?;
+    if !(opts.sensitivity_weight.is_finite() && opts.sensitivity_weight >= 0.0) {
+        return Err(LqgError::Input(crate::error::InputError(format!(
+            "sensitivity_weight = {}: must be finite and >= 0",
+            opts.sensitivity_weight
+        )))
+        .into());
+    }
     let data = lqg::fitness_plant(problem, est, check)?;
+    let sens = DcSensitivity::new(problem)?;
+    let objective = |e: &Eval, w: &Weights| -> f64 {
+        if !e.ok || opts.sensitivity_weight == 0.0 {
+            return e.fitness;
+        }
+        let s = sens.of(w);
+        if s.is_finite() {
+            e.fitness + opts.sensitivity_weight * s
+        } else {
+            opts.fitness.fail_fitness
+        }
+    };
     let ga = minimize(
         &opts.ga,
         |batch: &[Vec<f64>]| -> Result<Vec<f64>, ComputeError> {
             let genes: Vec<[f64; GENES]> = batch.iter().map(|g| to_array(g)).collect();
             let ev = ga_fitness::evaluate(opts.backend, &data, &opts.fitness, &genes)?;
-            Ok(ev.into_iter().map(|e| e.fitness).collect())
+            Ok(ev
+                .iter()
+                .zip(&genes)
+                .map(|(e, g)| objective(e, &Weights::from_genes(g)))
+                .collect())
         },
     )?;
     let mut candidates = Vec::new();
@@ -158,6 +244,10 @@ pub fn tune(
         let w = Weights::from_genes(&to_array(genes));
         let exact = lqg::design(problem, est, &w)
             .and_then(|d| steady_fitness(problem, &d, &opts.fitness).map(|e| (d, e)))
+            .map(|(d, e)| {
+                let fitness = objective(&e, &w);
+                (d, Eval { fitness, ..e })
+            })
             .and_then(|(d, e)| match check {
                 None => Ok((d, e)),
                 Some(c) => {
@@ -217,4 +307,72 @@ fn to_array(g: &[f64]) -> [f64; GENES] {
     let mut a = [0.0; GENES];
     a.copy_from_slice(&g[..GENES]);
     a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    const Y_MAX: [f64; 6] = [1500.0, 900.0, 1300.0, 700.0, 1100.0, 500.0];
+    const U_MAX: [f64; 6] = [0.01; 6];
+
+    /// A plant whose normalized dc gain is the identity: `S_n = diag(beta^2 / (alpha^2 +
+    /// beta^2))` exactly, so the sensitivity is the mean of its squares.
+    #[test]
+    fn dc_sensitivity_of_a_decoupled_plant_is_analytic() {
+        let g0 = DMatrix::from_fn(6, 6, |i, j| if i == j { Y_MAX[i] / U_MAX[j] } else { 0.0 });
+        let s = DcSensitivity::from_dc(&g0, &Y_MAX, &U_MAX);
+        let w = Weights {
+            alpha: [1.0, 2.0, 0.5, 1.0, 3.0, 1.0],
+            beta: [0.1, 0.3, 1.0, 0.01, 2.0, 0.5],
+        };
+        let exact = (0..6)
+            .map(|i| {
+                let (a2, b2) = (w.alpha[i].powi(2), w.beta[i].powi(2));
+                (b2 / (a2 + b2)).powi(2)
+            })
+            .sum::<f64>()
+            / 6.0;
+        assert!((s.of(&w) - exact).abs() < 1e-14, "{} vs {exact}", s.of(&w));
+    }
+
+    /// On a coupled plant: inputs switched off (beta large) leave as many output directions
+    /// uncancelled (the sensitivity tends to k / 6 for k inputs off), an output starved of
+    /// weight is left too, and small input weights with every output weighted cancel every
+    /// direction (tends to 0).
+    #[test]
+    fn dc_sensitivity_counts_the_directions_left_uncontrolled() {
+        let g0 = DMatrix::from_fn(6, 6, |i, j| {
+            let c = if i == j {
+                1.0
+            } else {
+                0.3 * ((1 + i + 2 * j) as f64).sin()
+            };
+            c * Y_MAX[i] / U_MAX[j]
+        });
+        let s = DcSensitivity::from_dc(&g0, &Y_MAX, &U_MAX);
+        let all = Weights {
+            alpha: [1.0; 6],
+            beta: [1e-4; 6],
+        };
+        assert!(s.of(&all) < 1e-12, "{}", s.of(&all));
+        let two_off = Weights {
+            alpha: [1.0; 6],
+            beta: [1e-4, 1e-4, 1e4, 1e4, 1e-4, 1e-4],
+        };
+        assert!(
+            (s.of(&two_off) - 2.0 / 6.0).abs() < 1e-6,
+            "{}",
+            s.of(&two_off)
+        );
+        let starved = Weights {
+            alpha: [1.0, 1.0, 1.0, 1e-4, 1.0, 1.0],
+            beta: [1e-2; 6],
+        };
+        // every input on, but the input weight dominates the starved output's: about one
+        // direction (1/6) stays uncancelled
+        let lo = s.of(&starved);
+        assert!(lo > 0.1 && lo < 1.0, "{lo}");
+    }
 }

@@ -11,6 +11,13 @@
 //!   `u* = -(T'W_z T + W_u)^-1 T'W_z z0` every `tm_update_every_revs` revolutions, with
 //!   `T` = the identified dc gain, `W_z = Q`, `W_u = R`, recursive least squares optional.
 //!
+//! Every run goes **until steady**: at every check (each revolution; for the T-matrix each
+//! update) the N/rev outputs of the revolution just completed are compared with those of the
+//! previous check, and the run stops when, at two checks in a row, every component (fz, mx, my:
+//! the vector change of its cosine/sine pair) moved by less than `steady_tol` of its baseline
+//! amplitude — the reduction then moves by less than `100 steady_tol` percentage points a check.
+//! A run that reaches `revs` without that is reported as not steady (a finding, not an error).
+//!
 //! Every run records its baseline revolution (before any HHC), the samples `(t, y, u,
 //! strokes)`, and the last revolution's hub loads; the summary compares the N/rev amplitudes of
 //! fz, mx, my before and after.
@@ -29,8 +36,11 @@ use rand::{Rng, SeedableRng};
 /// Options of a controller run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunOptions {
-    /// Revolutions after `t = 0` (>= 2) [12].
+    /// Most revolutions after `t = 0` (>= 2) [40]; the run stops earlier when steady.
     pub revs: usize,
+    /// Steady criterion (module docs): largest change of a component's N/rev pair between two
+    /// checks, fraction of its baseline amplitude, in [0, 1); 0 runs all `revs` [0.002].
+    pub steady_tol: f64,
     /// Ramp of every input change, fraction of a revolution in [0, 1] [0.25].
     pub ramp_revs: f64,
     /// Sampling of the closed-loop compensator (its sample time must match) [per revolution].
@@ -51,7 +61,8 @@ pub struct RunOptions {
 impl Default for RunOptions {
     fn default() -> Self {
         Self {
-            revs: 12,
+            revs: 40,
+            steady_tol: 0.002,
             ramp_revs: 0.25,
             sampling: Sampling::PerRevolution,
             meas_noise_rel: 0.0,
@@ -72,6 +83,13 @@ impl RunOptions {
         }
         if !(0.0..=1.0).contains(&self.ramp_revs) {
             return bad("ramp_revs", self.ramp_revs.to_string(), "must be in [0, 1]");
+        }
+        if !(0.0..1.0).contains(&self.steady_tol) {
+            return bad(
+                "steady_tol",
+                self.steady_tol.to_string(),
+                "must be in [0, 1)",
+            );
         }
         if !(self.meas_noise_rel.is_finite() && self.meas_noise_rel >= 0.0) {
             return bad(
@@ -152,6 +170,10 @@ pub struct ControlRun {
     pub baseline_rev: Vec<(f64, [f64; 6])>,
     /// Blade-1 azimuth (deg) and hub loads of the last revolution.
     pub last_rev: Vec<(f64, [f64; 6])>,
+    /// Revolutions run after `t = 0`.
+    pub revs: usize,
+    /// Whether the steady criterion was met (false: `revs` reached first, or no criterion).
+    pub steady: bool,
 }
 
 impl ControlRun {
@@ -160,6 +182,18 @@ impl ControlRun {
         let (b, c) = (amplitudes(&self.baseline_y), amplitudes(&self.controlled_y));
         [0, 1, 2].map(|i| 100.0 * (1.0 - c[i] / b[i]))
     }
+}
+
+/// Largest change between two N/rev output vectors over the components fz, mx, my: the vector
+/// change of each cosine/sine pair, divided by that component's baseline amplitude.
+fn steady_change(y: &[f64; 6], prev: &[f64; 6], baseline: &[f64; 6]) -> f64 {
+    let base = amplitudes(baseline);
+    (0..3)
+        .map(|c| {
+            let d = (y[2 * c] - prev[2 * c]).hypot(y[2 * c + 1] - prev[2 * c + 1]);
+            d / base[c].max(f64::MIN_POSITIVE)
+        })
+        .fold(0.0, f64::max)
 }
 
 /// A standard normal deviate (Box-Muller).
@@ -221,14 +255,38 @@ pub fn run_controller<R: HhcRotor>(
     let mut samples = Vec::new();
     let mut max_hhc: f64 = 0.0;
     let mut last_rev = Vec::with_capacity(m);
+    let mut this_rev = Vec::with_capacity(m);
     let total = opts.revs * m;
     let mut strokes = act.strokes(t0);
+    // the steady check: every revolution, for the T-matrix every update
+    let check_every = match controller {
+        Controller::TMatrix(_) => opts.tm_update_every_revs * m,
+        _ => m,
+    };
+    let mut prev_check = baseline_y;
+    let mut quiet = 0;
+    let mut steady = false;
+    let mut k_end = 0;
     for k in 0..=total {
         let t = rotor.t_s();
-        if k % ns == 0 {
+        if k > 0 && k % m == 0 {
+            last_rev = std::mem::replace(&mut this_rev, Vec::with_capacity(m));
+        }
+        if k > 0 && k % check_every == 0 && opts.steady_tol > 0.0 {
+            let y = out.y();
+            quiet = if steady_change(&y, &prev_check, &baseline_y) < opts.steady_tol {
+                quiet + 1
+            } else {
+                0
+            };
+            prev_check = y;
+            steady = quiet >= 2;
+        }
+        if k % ns == 0 || steady {
             let y = out.y();
             finite(&y, t - t0)?;
             let new_u: Option<[f64; 6]> = match &mut controller {
+                _ if steady => None,
                 Controller::OpenLoop { gain } => (k == 0).then(|| {
                     let u = -(&*gain * DVector::from_column_slice(&y));
                     std::array::from_fn(|i| u[i])
@@ -266,14 +324,13 @@ pub fn run_controller<R: HhcRotor>(
                 strokes_m: strokes,
             });
         }
-        if k == total {
+        if steady || k == total {
+            k_end = k;
             break;
         }
         let (s, hub) = step_loop(&mut rotor, &act, &mut out)?;
         strokes = s;
-        if k + m >= total {
-            last_rev.push((rotor.psi_rad().to_degrees().rem_euclid(360.0), hub));
-        }
+        this_rev.push((rotor.psi_rad().to_degrees().rem_euclid(360.0), hub));
     }
     let u_final = act.target();
     Ok(ControlRun {
@@ -286,6 +343,8 @@ pub fn run_controller<R: HhcRotor>(
         samples,
         baseline_rev,
         last_rev,
+        revs: k_end / m,
+        steady,
     })
 }
 

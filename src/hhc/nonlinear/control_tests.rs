@@ -165,6 +165,7 @@ fn closed_loop_lqg_settles_on_the_static_optimum() {
     let d = design(&p, &est, &weights()).unwrap();
     let opts = RunOptions {
         revs: 80,
+        steady_tol: 0.0,
         ramp_revs: 0.0,
         ..RunOptions::default()
     };
@@ -187,6 +188,7 @@ fn t_matrix_converges_to_the_static_optimum() {
     let d = design(&p, &est, &weights()).unwrap();
     let opts = RunOptions {
         revs: 40,
+        steady_tol: 0.0,
         ramp_revs: 0.0,
         ..RunOptions::default()
     };
@@ -199,6 +201,55 @@ fn t_matrix_converges_to_the_static_optimum() {
     )
     .unwrap();
     check_run(&run, &d.u_opt, &d.y_opt, 1e-8);
+    assert!(!run.steady && run.revs == 40, "{} revs", run.revs);
+}
+
+/// Until steady: the T-matrix's error shrinks by 0.3 per update, so once two updates in a row
+/// moved every component by less than `tol` of its baseline amplitude, what is left to the
+/// optimum is at most 0.3 / 0.7 of the last move (below `tol`); the run stops there, long
+/// before its limit, and the open loop (one ramped input) stops within a few revolutions.
+#[test]
+fn runs_stop_once_steady_within_the_tolerance() {
+    let r = rotor();
+    let p = problem(&r);
+    let est = kalman(&p, &NoiseOptions::default()).unwrap();
+    let d = design(&p, &est, &weights()).unwrap();
+    let tol = 1e-3;
+    let opts = RunOptions {
+        revs: 40,
+        steady_tol: tol,
+        ramp_revs: 0.0,
+        ..RunOptions::default()
+    };
+    let run = run_controller(
+        &r,
+        TRIM,
+        &conv(),
+        t_matrix(&p, &weights(), &opts).unwrap(),
+        &opts,
+    )
+    .unwrap();
+    eprintln!("t-matrix steady after {} revolutions", run.revs);
+    assert!(
+        run.steady && run.revs < 40 && run.revs.is_multiple_of(2),
+        "{}",
+        run.revs
+    );
+    let base = amplitudes(&run.baseline_y);
+    for (c, b) in base.iter().enumerate() {
+        let e = (run.controlled_y[2 * c] - d.y_opt[2 * c])
+            .hypot(run.controlled_y[2 * c + 1] - d.y_opt[2 * c + 1]);
+        assert!(e < tol * b, "component {c}: {e} vs {}", tol * b);
+    }
+    assert_eq!(run.last_rev.len(), 24);
+    let t_end = run.samples.last().map_or(0.0, |s| s.t_s);
+    assert!(
+        (t_end - run.revs as f64 * 2.0 * PI / OMEGA).abs() < 1e-9,
+        "{t_end}"
+    );
+    let ol = run_controller(&r, TRIM, &conv(), open_loop(&p, &weights()).unwrap(), &opts).unwrap();
+    assert!(ol.steady && ol.revs <= 4, "open loop: {} revs", ol.revs);
+    check_run(&ol, &d.u_opt, &d.y_opt, 1e-9);
 }
 
 /// A compensator whose sample time is not the loop's is refused as bad input.

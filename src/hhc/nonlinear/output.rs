@@ -6,6 +6,8 @@
 //!                     in %, the largest harmonic-pair HHC amplitude of the run in deg)
 //! hhc_inputs.csv      controller,input,u_deg,servo_harmonic,stroke_m  (final HHC inputs and the
 //!                     N/rev servo-stroke harmonics F_c, F_s, L_c, L_s, A_c, A_s)
+//! hhc_runs.csv        controller,revs,steady  (revolutions each run took; whether it met the
+//!                     steady criterion of `control` or stopped at its limit)
 //! hhc_history.csv     controller,t_s,fz_c_n,...,my_s_nm,th_c_N_deg,...,th_s_Nm1_deg,
 //!                     servo_f_m,servo_l_m,servo_a_m  (one row per sample)
 //! hhc_hub_loads.csv   controller,case,psi_deg,fz_n,mx_nm,my_nm  (case baseline | controlled:
@@ -28,8 +30,8 @@ pub const SERVO_HARMONICS: [&str; 6] = ["F_c", "F_s", "L_c", "L_s", "A_c", "A_s"
 /// The summary table as text (one line per controller and component).
 pub fn summary_table(runs: &[ControlRun]) -> String {
     let mut s = format!(
-        "{:<12} {:<4} {:>14} {:>14} {:>10} {:>12}\n",
-        "controller", "comp", "baseline_4p", "controlled_4p", "reduction%", "max_hhc_deg"
+        "{:<12} {:<4} {:>14} {:>14} {:>10} {:>12} {:>6}\n",
+        "controller", "comp", "baseline_4p", "controlled_4p", "reduction%", "max_hhc_deg", "revs"
     );
     for r in runs {
         let (b, c, red) = (
@@ -39,15 +41,19 @@ pub fn summary_table(runs: &[ControlRun]) -> String {
         );
         for i in 0..3 {
             s += &format!(
-                "{:<12} {:<4} {:>14.4e} {:>14.4e} {:>10.2} {:>12.4}\n",
+                "{:<12} {:<4} {:>14.4e} {:>14.4e} {:>10.2} {:>12.4} {:>6}\n",
                 r.controller,
                 COMPONENT_NAMES[i],
                 b[i],
                 c[i],
                 red[i],
-                r.max_hhc_rad.to_degrees()
+                r.max_hhc_rad.to_degrees(),
+                format!("{}{}", r.revs, if r.steady { "" } else { "*" })
             );
         }
+    }
+    if runs.iter().any(|r| !r.steady) {
+        s += "* not steady: the run reached its revolution limit first\n";
     }
     s
 }
@@ -96,6 +102,13 @@ pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
                     r.servo_harmonics_m[j]
                 )?;
             }
+        }
+        Ok(())
+    })?;
+    write_atomic(dir.join("hhc_runs.csv"), |w| {
+        writeln!(w, "controller,revs,steady")?;
+        for r in runs {
+            writeln!(w, "{},{},{}", r.controller, r.revs, r.steady)?;
         }
         Ok(())
     })?;

@@ -139,12 +139,15 @@ impl Stage<'_> {
             Stage::ControllerDone(r) => {
                 let p = r.reduction_pct();
                 format!(
-                    "{} done: N/rev fz {:+.1} %, mx {:+.1} %, my {:+.1} % (reduction), max HHC {:.2} deg",
+                    "{} done: N/rev fz {:+.1} %, mx {:+.1} %, my {:+.1} % (reduction), max HHC {:.2} deg, \
+                     {} after {} revolutions",
                     r.controller,
                     p[0],
                     p[1],
                     p[2],
-                    r.max_hhc_rad.to_degrees()
+                    r.max_hhc_rad.to_degrees(),
+                    if r.steady { "steady" } else { "not steady" },
+                    r.revs
                 )
             }
         }

@@ -5,7 +5,8 @@
 //! `hhc identify`, relative to the sweep file; required), `ga_pop` [32] (>= 4), `ga_gens` [20]
 //! (>= 1), `seed` [1], `amp_limit_deg` [2] (> 0), `dist_walk_rel` [0.005] (the Kalman filter's
 //! disturbance walk, > 0), `check_full` [true] (reject candidates whose loop with the plant's full
-//! model is unstable, [`crate::hhc::ga::tune::tune`]). The backend is the run's `--backend`.
+//! model is unstable, [`crate::hhc::ga::tune::tune`]), `sensitivity_weight` [0] (>= 0: the
+//! dc-sensitivity term of the GA's objective, [`crate::hhc::ga::tune`]). The backend is the run's `--backend`.
 //! The case folder gets the design folder (`design.toml`, gains, compensator) and the GA files
 //! of [`crate::hhc::ga::output::write_tuning`]. Results: the exact f64 fitness and residual of the
 //! chosen design, its largest HHC amplitude (deg), the spectral radius of its loop with the
@@ -39,6 +40,8 @@ struct Settings {
     dist_walk_rel: f64,
     #[serde(default = "default_check")]
     check_full: bool,
+    #[serde(default = "default_sensitivity")]
+    sensitivity_weight: f64,
 }
 
 fn default_pop() -> usize {
@@ -55,6 +58,9 @@ fn default_amp() -> f64 {
 }
 fn default_walk() -> f64 {
     NoiseOptions::default().dist_walk_rel
+}
+fn default_sensitivity() -> f64 {
+    TuneOptions::new().sensitivity_weight
 }
 fn default_check() -> bool {
     true
@@ -80,6 +86,12 @@ fn prepare(case: &CaseInput) -> Result<Prepared, InputError> {
         return Err(bad(format!(
             "amp_limit_deg = {}: the HHC amplitude limit must be finite and > 0 deg",
             s.amp_limit_deg
+        )));
+    }
+    if !(s.sensitivity_weight.is_finite() && s.sensitivity_weight >= 0.0) {
+        return Err(bad(format!(
+            "sensitivity_weight = {}: must be finite and >= 0",
+            s.sensitivity_weight
         )));
     }
     let noise = NoiseOptions {
@@ -149,6 +161,7 @@ impl Study for Design {
         opts.ga.seed = s.seed;
         opts.fitness.amp_limit_rad = s.amp_limit_deg.to_radians();
         opts.backend = ctx.backend;
+        opts.sensitivity_weight = s.sensitivity_weight;
         let check = LqgProblem::check_of(&p.plant, dt)?;
         let r = tune(
             &problem,

@@ -6,10 +6,11 @@
 //! Model: a rotor file with `[blade_structure]`. Settings (`[settings.hhc]`, defaults in
 //! brackets): `condition` [c8513], `dpsi_deg` [2], `max_trim_revs` [40], `amplitude_deg`
 //! (identification step) [0.5], `identify_revs` [5], `order` (reduced plant) [12], `ga_pop` [32],
-//! `ga_gens` [20], `control_revs` [12]. The case folder gets `plant/`, `design/`,
+//! `ga_gens` [20], `control_revs` (most revolutions of a controller run; each stops once steady)
+//! [40], `steady_tol` [0.002]. The case folder gets `plant/`, `design/`,
 //! `hhc_summary.csv` (`controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg`),
 //! time histories and plots. Results: per controller the N/rev reductions of fz, mx, my (%) and
-//! the largest HHC amplitude (deg), and the wall time.
+//! the largest HHC amplitude (deg), the revolutions the run took, and the wall time.
 
 use super::rotor_input::{condition, rotor_model};
 use crate::error::InputError;
@@ -42,6 +43,8 @@ struct Settings {
     ga_gens: usize,
     #[serde(default = "default_control_revs")]
     control_revs: usize,
+    #[serde(default = "default_steady_tol")]
+    steady_tol: f64,
 }
 
 fn default_condition() -> String {
@@ -69,7 +72,10 @@ fn default_gens() -> usize {
     20
 }
 fn default_control_revs() -> usize {
-    12
+    40
+}
+fn default_steady_tol() -> f64 {
+    0.002
 }
 
 /// Controllers in the order the study runs them.
@@ -105,6 +111,7 @@ fn options(case: &CaseInput) -> Result<StudyOptions, InputError> {
     o.experiment.amplitude_rad = s.amplitude_deg.to_radians();
     o.experiment.revs = s.identify_revs;
     o.run.revs = s.control_revs;
+    o.run.steady_tol = s.steady_tol;
     o.tune.ga.population = s.ga_pop;
     o.tune.ga.generations = s.ga_gens;
     o.experiment
@@ -131,6 +138,7 @@ impl Study for Hhc {
                 c.push(format!("{k}_{comp}_reduction_pct"));
             }
             c.push(format!("{k}_max_hhc_deg"));
+            c.push(format!("{k}_revs"));
         }
         c.push("time_s".into());
         c
@@ -155,8 +163,9 @@ impl Study for Hhc {
                 Some(r) => {
                     v.extend(r.reduction_pct());
                     v.push(r.max_hhc_rad.to_degrees());
+                    v.push(r.revs as f64);
                 }
-                None => v.extend([f64::NAN; 4]),
+                None => v.extend([f64::NAN; 5]),
             }
         }
         v.push(t0.elapsed().as_secs_f64());
