@@ -1,6 +1,14 @@
-//! The per-candidate fitness kernel, written once over a precision `T` ([`Real`]: `f32` for the
-//! CPU twin of the shader, `f64` for the reference). `shaders/ga_fitness.wgsl` is a line-by-line
-//! transcription of [`evaluate`]; keep the two in step (same loops, same operation order).
+//! The per-candidate fitness kernel, written once over a number type `T` ([`Num`]): `f32` for the
+//! CPU twin of the shader, `f64` for the reference, and [`super::lanes::Lanes`] (several f32
+//! candidates at once, one per lane) for the batched CPU path. `shaders/ga_fitness.wgsl` is a
+//! line-by-line transcription of [`evaluate`]; keep the two in step (same loops, same operation
+//! order).
+//!
+//! Data-dependent control flow goes through the per-lane operations of [`Num`] (comparisons to a
+//! [`Mask`], [`Num::select`], a per-lane pivot row [`Num::Index`]), so that a lane type runs each
+//! lane through exactly the operations of the scalar kernel: for `f32`/`f64` the masks are plain
+//! `bool`s and every branch is the scalar branch. A failure (singular solve, non-finite value)
+//! clears the lane's mask; the kernel stops early only once no lane is left.
 //!
 //! Matrices are dense, row-major (`m[i * cols + j]`), with `m = p = 6` inputs and outputs.
 
@@ -8,12 +16,32 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::{Eval, FitnessParams, PlantData, GENES, NU, NY};
-use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+use std::ops::{Add, AddAssign, BitAnd, Div, Mul, Neg, Sub, SubAssign};
 
-/// The arithmetic the kernel needs (implemented for `f32` and `f64`).
-pub trait Real:
+/// A per-lane truth value of a [`Num`] (`bool` for the scalars).
+pub trait Mask: Copy + BitAnd<Output = Self> + Send + Sync + 'static {
+    /// True in every lane.
+    const TRUE: Self;
+    /// True in every lane.
+    fn all(self) -> bool;
+    /// True in some lane.
+    fn any(self) -> bool;
+}
+
+impl Mask for bool {
+    const TRUE: Self = true;
+    fn all(self) -> bool {
+        self
+    }
+    fn any(self) -> bool {
+        self
+    }
+}
+
+/// The arithmetic the kernel needs, elementwise (per lane) for a lane type; implemented for
+/// `f32`, `f64` and [`super::lanes::Lanes`].
+pub trait Num:
     Copy
-    + PartialOrd
     + Send
     + Sync
     + Add<Output = Self>
@@ -25,74 +53,119 @@ pub trait Real:
     + SubAssign
     + 'static
 {
+    /// Per-lane truth values.
+    type Mask: Mask;
+    /// A per-lane row index (the pivot rows of a solve).
+    type Index: Copy;
     /// 0.
     const ZERO: Self;
     /// 1.
     const ONE: Self;
     /// Conversion from f64 (rounding for f32).
     fn from_f64(v: f64) -> Self;
-    /// Conversion to f64 (exact).
-    fn to_f64(self) -> f64;
     /// Square root.
     fn sqrt(self) -> Self;
     /// Absolute value.
     fn abs(self) -> Self;
     /// `10^self`, as `exp2(self log2(10))` (the shader's form).
     fn exp10(self) -> Self;
+    /// `self > o`.
+    fn gt(self, o: Self) -> Self::Mask;
+    /// `self == 0`.
+    fn is_zero(self) -> Self::Mask;
+    /// Neither NaN nor infinite.
+    fn finite(self) -> Self::Mask;
+    /// `a` where `m`, else `b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// Row `i` in every lane.
+    fn index(i: usize) -> Self::Index;
+    /// Row `i` where `m`, else `idx`.
+    fn select_index(m: Self::Mask, i: usize, idx: Self::Index) -> Self::Index;
+    /// `idx == i`.
+    fn index_is(idx: Self::Index, i: usize) -> Self::Mask;
+}
+
+/// A scalar precision of the kernel (`f32`, `f64`).
+pub trait Real: Num<Mask = bool, Index = usize> + PartialOrd {
+    /// Conversion to f64 (exact).
+    fn to_f64(self) -> f64;
     /// Neither NaN nor infinite.
     fn is_finite(self) -> bool;
 }
 
-impl Real for f32 {
-    const ZERO: Self = 0.0;
-    const ONE: Self = 1.0;
-    fn from_f64(v: f64) -> Self {
-        v as f32
-    }
-    fn to_f64(self) -> f64 {
-        f64::from(self)
-    }
-    fn sqrt(self) -> Self {
-        f32::sqrt(self)
-    }
-    fn abs(self) -> Self {
-        f32::abs(self)
-    }
-    fn exp10(self) -> Self {
-        (self * std::f32::consts::LOG2_10).exp2()
-    }
-    fn is_finite(self) -> bool {
-        f32::is_finite(self)
-    }
+macro_rules! scalar {
+    ($t:ident, $log2_10:expr) => {
+        impl Num for $t {
+            type Mask = bool;
+            type Index = usize;
+            const ZERO: Self = 0.0;
+            const ONE: Self = 1.0;
+            fn from_f64(v: f64) -> Self {
+                v as $t
+            }
+            fn sqrt(self) -> Self {
+                $t::sqrt(self)
+            }
+            fn abs(self) -> Self {
+                $t::abs(self)
+            }
+            fn exp10(self) -> Self {
+                (self * $log2_10).exp2()
+            }
+            fn gt(self, o: Self) -> bool {
+                self > o
+            }
+            fn is_zero(self) -> bool {
+                self == 0.0
+            }
+            fn finite(self) -> bool {
+                $t::is_finite(self)
+            }
+            fn select(m: bool, a: Self, b: Self) -> Self {
+                if m {
+                    a
+                } else {
+                    b
+                }
+            }
+            fn index(i: usize) -> usize {
+                i
+            }
+            fn select_index(m: bool, i: usize, idx: usize) -> usize {
+                if m {
+                    i
+                } else {
+                    idx
+                }
+            }
+            fn index_is(idx: usize, i: usize) -> bool {
+                idx == i
+            }
+        }
+
+        impl Real for $t {
+            fn to_f64(self) -> f64 {
+                f64::from(self)
+            }
+            fn is_finite(self) -> bool {
+                $t::is_finite(self)
+            }
+        }
+    };
 }
 
-impl Real for f64 {
-    const ZERO: Self = 0.0;
-    const ONE: Self = 1.0;
-    fn from_f64(v: f64) -> Self {
-        v
-    }
-    fn to_f64(self) -> f64 {
-        self
-    }
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
-    fn abs(self) -> Self {
-        f64::abs(self)
-    }
-    fn exp10(self) -> Self {
-        (self * std::f64::consts::LOG2_10).exp2()
-    }
-    fn is_finite(self) -> bool {
-        f64::is_finite(self)
-    }
+scalar!(f32, std::f32::consts::LOG2_10);
+scalar!(f64, std::f64::consts::LOG2_10);
+
+/// `Some(ok)` while some lane is still ok, `None` once none is.
+fn alive<M: Mask>(ok: M) -> Option<M> {
+    ok.any().then_some(ok)
 }
 
-/// `a (r x k) * b (k x c)`. Loop order i, l, j (contiguous inner loop, vectorizable); each
+/// `out = a (r x k) * b (k x c)`. Loop order i, l, j (contiguous inner loop, vectorizable); each
 /// entry still sums over `l` in increasing order, as the shader does.
-fn matmul<T: Real>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
-    let mut out = vec![T::ZERO; r * c];
+fn matmul_into<T: Num>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize, c: usize) {
+    out[..r * c].fill(T::ZERO);
     for i in 0..r {
         let row = &mut out[i * c..(i + 1) * c];
         for l in 0..k {
@@ -102,12 +175,18 @@ fn matmul<T: Real>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
             }
         }
     }
+}
+
+/// `a (r x k) * b (k x c)` ([`matmul_into`]).
+fn matmul<T: Num>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
+    let mut out = vec![T::ZERO; r * c];
+    matmul_into(&mut out, a, b, r, k, c);
     out
 }
 
-/// `a' (a is k x r) * b (k x c)`, summed over `l` in increasing order.
-fn matmul_tn<T: Real>(a: &[T], b: &[T], k: usize, r: usize, c: usize) -> Vec<T> {
-    let mut out = vec![T::ZERO; r * c];
+/// `out = a' (a is k x r) * b (k x c)`, summed over `l` in increasing order.
+fn matmul_tn_into<T: Num>(out: &mut [T], a: &[T], b: &[T], k: usize, r: usize, c: usize) {
+    out[..r * c].fill(T::ZERO);
     for l in 0..k {
         let brow = &b[l * c..(l + 1) * c];
         for i in 0..r {
@@ -117,66 +196,106 @@ fn matmul_tn<T: Real>(a: &[T], b: &[T], k: usize, r: usize, c: usize) -> Vec<T> 
             }
         }
     }
+}
+
+/// `a' (a is k x r) * b (k x c)` ([`matmul_tn_into`]).
+fn matmul_tn<T: Num>(a: &[T], b: &[T], k: usize, r: usize, c: usize) -> Vec<T> {
+    let mut out = vec![T::ZERO; r * c];
+    matmul_tn_into(&mut out, a, b, k, r, c);
     out
 }
 
-/// Transpose of an r x c matrix.
-fn transpose<T: Real>(a: &[T], r: usize, c: usize) -> Vec<T> {
-    let mut t = vec![T::ZERO; r * c];
+/// `t` = transpose of an r x c matrix.
+fn transpose_into<T: Num>(t: &mut [T], a: &[T], r: usize, c: usize) {
     for i in 0..r {
         for j in 0..c {
             t[j * r + i] = a[i * c + j];
         }
     }
+}
+
+/// Transpose of an r x c matrix.
+fn transpose<T: Num>(a: &[T], r: usize, c: usize) -> Vec<T> {
+    let mut t = vec![T::ZERO; r * c];
+    transpose_into(&mut t, a, r, c);
     t
 }
 
+/// Swap `v[a]` and `v[b]` in the lanes of `m`.
+fn swap_where<T: Num>(v: &mut [T], a: usize, b: usize, m: T::Mask) {
+    let (x, y) = (v[a], v[b]);
+    v[a] = T::select(m, y, x);
+    v[b] = T::select(m, x, y);
+}
+
+/// `dst -= f src`, except in the lanes of `skip` (where `f == 0`: the scalar kernel skips the
+/// row there, which keeps a `-0` or a non-finite entry as it is).
+fn sub_scaled<T: Num>(dst: &mut [T], src: &[T], f: T, skip: T::Mask) {
+    if skip.any() {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = T::select(skip, *d, *d - f * *s);
+        }
+    } else {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d -= f * *s;
+        }
+    }
+}
+
 /// Solve `W [X1 X2] = [R1 R2]` in place by Gaussian elimination with partial pivoting (`W` is
-/// n x n, `R1`, `R2` n x c; pass an empty `r2` for one right-hand side). False when a pivot is
-/// zero or not finite.
-pub(crate) fn solve2<T: Real>(w: &mut [T], r1: &mut [T], r2: &mut [T], n: usize, c: usize) -> bool {
+/// n x n, `R1`, `R2` n x c; pass an empty `r2` for one right-hand side). False (in a lane) when a
+/// pivot is zero or not finite; the other lanes go on (a scalar returns at once).
+pub(crate) fn solve2<T: Num>(
+    w: &mut [T],
+    r1: &mut [T],
+    r2: &mut [T],
+    n: usize,
+    c: usize,
+) -> T::Mask {
     let two = !r2.is_empty();
+    let mut ok = T::Mask::TRUE;
     for k in 0..n {
-        let mut piv = k;
+        let mut piv = T::index(k);
         let mut best = w[k * n + k].abs();
         for i in k + 1..n {
             let v = w[i * n + k].abs();
-            if v > best {
-                best = v;
-                piv = i;
+            let m = v.gt(best);
+            best = T::select(m, v, best);
+            piv = T::select_index(m, i, piv);
+        }
+        ok = ok & (best.gt(T::ZERO) & best.finite());
+        if !ok.any() {
+            return ok;
+        }
+        for i in k + 1..n {
+            let m = T::index_is(piv, i);
+            if !m.any() {
+                continue;
             }
-        }
-        if !(best > T::ZERO && best.is_finite()) {
-            return false;
-        }
-        if piv != k {
             for j in 0..n {
-                w.swap(k * n + j, piv * n + j);
+                swap_where(w, k * n + j, i * n + j, m);
             }
             for j in 0..c {
-                r1.swap(k * c + j, piv * c + j);
+                swap_where(r1, k * c + j, i * c + j, m);
                 if two {
-                    r2.swap(k * c + j, piv * c + j);
+                    swap_where(r2, k * c + j, i * c + j, m);
                 }
             }
         }
         let inv = T::ONE / w[k * n + k];
         for i in k + 1..n {
             let f = w[i * n + k] * inv;
-            if f == T::ZERO {
+            let skip = f.is_zero();
+            if skip.all() {
                 continue;
             }
-            for j in k..n {
-                let v = w[k * n + j];
-                w[i * n + j] -= f * v;
-            }
-            for j in 0..c {
-                let v1 = r1[k * c + j];
-                r1[i * c + j] -= f * v1;
-                if two {
-                    let v2 = r2[k * c + j];
-                    r2[i * c + j] -= f * v2;
-                }
+            let (top, bot) = w.split_at_mut(i * n);
+            sub_scaled(&mut bot[k..n], &top[k * n + k..(k + 1) * n], f, skip);
+            let (top, bot) = r1.split_at_mut(i * c);
+            sub_scaled(&mut bot[..c], &top[k * c..(k + 1) * c], f, skip);
+            if two {
+                let (top, bot) = r2.split_at_mut(i * c);
+                sub_scaled(&mut bot[..c], &top[k * c..(k + 1) * c], f, skip);
             }
         }
     }
@@ -197,10 +316,10 @@ pub(crate) fn solve2<T: Real>(w: &mut [T], r1: &mut [T], r2: &mut [T], n: usize,
             }
         }
     }
-    true
+    ok
 }
 
-fn symmetrize<T: Real>(m: &mut [T], n: usize) {
+fn symmetrize<T: Num>(m: &mut [T], n: usize) {
     let half = T::from_f64(0.5);
     for i in 0..n {
         for j in i + 1..n {
@@ -217,34 +336,51 @@ fn symmetrize<T: Real>(m: &mut [T], n: usize) {
 /// `H_{k+1} = H_k + A_k' H_k W^-1 A_k`, `X = lim H_k`. `None` when `I + G_k H_k` is singular or
 /// an entry is not finite.
 pub fn sda<T: Real>(f: &[T], g: &[T], h: &[T], n: usize, iters: usize) -> Option<Vec<T>> {
+    sda_mask(f, g, h, n, iters).map(|(_, x)| x)
+}
+
+/// [`sda`] per lane: the lanes that succeeded and `X`; `None` when no lane did. The work
+/// buffers are allocated once.
+fn sda_mask<T: Num>(
+    f: &[T],
+    g: &[T],
+    h: &[T],
+    n: usize,
+    iters: usize,
+) -> Option<(T::Mask, Vec<T>)> {
     let (mut ak, mut gk, mut hk) = (f.to_vec(), g.to_vec(), h.to_vec());
+    let buf = || vec![T::ZERO; n * n];
+    let (mut w, mut v1, mut v2, mut t1, mut t2, mut at) =
+        (buf(), buf(), buf(), buf(), buf(), buf());
+    let mut ok = T::Mask::TRUE;
     for _ in 0..iters {
-        let mut w = matmul(&gk, &hk, n, n, n);
+        matmul_into(&mut w, &gk, &hk, n, n, n);
         for i in 0..n {
             w[i * n + i] += T::ONE;
         }
-        let mut v1 = ak.clone();
-        let mut v2 = gk.clone();
-        if !solve2(&mut w, &mut v1, &mut v2, n, n) {
-            return None;
-        }
+        v1.copy_from_slice(&ak);
+        v2.copy_from_slice(&gk);
+        ok = alive(ok & solve2(&mut w, &mut v1, &mut v2, n, n))?;
         // G += A_k V2 A_k'
-        let av2 = matmul(&ak, &v2, n, n, n);
-        let dg = matmul(&av2, &transpose(&ak, n, n), n, n, n);
-        for (x, d) in gk.iter_mut().zip(&dg) {
+        matmul_into(&mut t1, &ak, &v2, n, n, n);
+        transpose_into(&mut at, &ak, n, n);
+        matmul_into(&mut t2, &t1, &at, n, n, n);
+        for (x, d) in gk.iter_mut().zip(&t2) {
             *x += *d;
         }
         // H += A_k' H_k V1
-        let hv1 = matmul(&hk, &v1, n, n, n);
-        let dh = matmul_tn(&ak, &hv1, n, n, n);
-        for (x, d) in hk.iter_mut().zip(&dh) {
+        matmul_into(&mut t1, &hk, &v1, n, n, n);
+        matmul_tn_into(&mut t2, &ak, &t1, n, n, n);
+        for (x, d) in hk.iter_mut().zip(&t2) {
             *x += *d;
         }
-        ak = matmul(&ak, &v1, n, n, n);
+        matmul_into(&mut t2, &ak, &v1, n, n, n);
+        std::mem::swap(&mut ak, &mut t2);
         symmetrize(&mut gk, n);
         symmetrize(&mut hk, n);
     }
-    hk.iter().all(|v| v.is_finite()).then_some(hk)
+    let ok = alive(hk.iter().fold(ok, |m, v| m & v.finite()))?;
+    Some((ok, hk))
 }
 
 /// The regulator gains of one weight candidate: `(K_x (6 x n), K_d (6 x 6))`, or `None` when the
@@ -255,6 +391,16 @@ pub fn gains<T: Real>(
     r: &[T; NU],
     iters: usize,
 ) -> Option<(Vec<T>, Vec<T>)> {
+    gains_mask(p, q, r, iters).map(|(_, kx, kd)| (kx, kd))
+}
+
+/// [`gains`] per lane: the lanes that succeeded, `K_x`, `K_d`; `None` when no lane did.
+fn gains_mask<T: Num>(
+    p: &PlantData<T>,
+    q: &[T; NY],
+    r: &[T; NU],
+    iters: usize,
+) -> Option<(T::Mask, Vec<T>, Vec<T>)> {
     let n = p.n;
     // Ru = R + D'QD, S' = D'QC, Hq = C'QC.
     let mut qd = vec![T::ZERO; NY * NU];
@@ -282,9 +428,7 @@ pub fn gains<T: Real>(
     }
     let mut rs = st.clone();
     let mut w = ru.clone();
-    if !solve2(&mut w, &mut rb, &mut rs, NU, n) {
-        return None;
-    }
+    let ok = alive(solve2(&mut w, &mut rb, &mut rs, NU, n))?;
     // F = A - B Rs, G = B Rb, H = Hq - S Rs (S = st').
     let brs = matmul(&p.b, &rs, n, NU, n);
     let mut g = matmul(&p.b, &rb, n, NU, n);
@@ -293,7 +437,8 @@ pub fn gains<T: Real>(
     let mut h: Vec<T> = hq.iter().zip(&srs).map(|(a, x)| *a - *x).collect();
     symmetrize(&mut g, n);
     symmetrize(&mut h, n);
-    let x = sda(&f, &g, &h, n, iters)?;
+    let (ok_x, x) = sda_mask(&f, &g, &h, n, iters)?;
+    let ok = alive(ok & ok_x)?;
     // K_x = (Ru + B'XB)^-1 (B'XA + S').
     let xb = matmul(&x, &p.b, n, n, NU);
     let xa = matmul(&x, &p.a, n, n, n);
@@ -305,9 +450,7 @@ pub fn gains<T: Real>(
     for (k, v) in kx.iter_mut().zip(&st) {
         *k += *v;
     }
-    if !solve2(&mut lhs, &mut kx, &mut [], NU, n) {
-        return None;
-    }
+    let ok = alive(ok & solve2(&mut lhs, &mut kx, &mut [], NU, n))?;
     // M = (G'QG + R)^-1 G'Q, K_d = (I + K_x P) M.
     let mut qg = vec![T::ZERO; NY * NU];
     for i in 0..NY {
@@ -325,20 +468,18 @@ pub fn gains<T: Real>(
             mm[i * NY + j] = p.gdc[j * NU + i] * q[j];
         }
     }
-    if !solve2(&mut lhs, &mut mm, &mut [], NU, NY) {
-        return None;
-    }
+    let ok = alive(ok & solve2(&mut lhs, &mut mm, &mut [], NU, NY))?;
     let mut ikp = matmul(&kx, &p.pdc, NU, n, NU);
     for i in 0..NU {
         ikp[i * NU + i] += T::ONE;
     }
     let kd = matmul(&ikp, &mm, NU, NU, NY);
-    Some((kx, kd))
+    Some((ok, kx, kd))
 }
 
 /// Weights of eqs. 3.10-3.11 from the genes `log10(alpha_1..6, beta_1..6)`:
 /// `q_i = alpha_i^2 / y_max_i^2`, `r_i = beta_i^2 / u_max_i^2`.
-pub fn weights<T: Real>(p: &PlantData<T>, genes: &[T; GENES]) -> ([T; NY], [T; NU]) {
+pub fn weights<T: Num>(p: &PlantData<T>, genes: &[T; GENES]) -> ([T; NY], [T; NU]) {
     let mut q = [T::ZERO; NY];
     let mut r = [T::ZERO; NU];
     for i in 0..NY {
@@ -352,23 +493,45 @@ pub fn weights<T: Real>(p: &PlantData<T>, genes: &[T; GENES]) -> ([T; NY], [T; N
     (q, r)
 }
 
-/// Fitness of one candidate (module docs of [`super`]). The arrays of `p` must have the lengths
-/// that [`PlantData::validate`] checks (this is an internal kernel; it indexes them directly).
-pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENES]) -> Eval {
-    let fail = Eval {
+/// The result of a failed candidate.
+pub(crate) fn fail_eval(prm: &FitnessParams) -> Eval {
+    Eval {
         fitness: prm.fail_fitness,
         residual: f64::NAN,
         max_amp_rad: f64::NAN,
         ok: false,
-    };
-    let (q, r) = weights(p, genes);
-    let Some((kx, kd)) = gains(p, &q, &r, prm.sda_iters as usize) else {
-        return fail;
-    };
-    if let Some(t) = &p.truth {
-        let (acc, amp) = simulate_on_truth(p, t, &kx, &kd, prm);
-        return finish(p, prm, acc, amp, fail);
     }
+}
+
+/// Fitness of one candidate (module docs of [`super`]). The arrays of `p` must have the lengths
+/// that [`PlantData::validate`] checks (this is an internal kernel; it indexes them directly).
+pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENES]) -> Eval {
+    let fail = fail_eval(prm);
+    match closed_loop(p, prm, genes) {
+        Some((_, acc, amp)) => finish(p, prm, acc, amp, fail),
+        None => fail,
+    }
+}
+
+/// The gains and the closed loop of [`evaluate`], per lane: the lanes whose synthesis succeeded,
+/// the window's sum of squared normalized outputs and the largest amplitude of each harmonic
+/// pair (reduce each lane with [`finish`]); `None` when no lane's synthesis succeeded.
+pub(crate) fn closed_loop<T: Num>(
+    p: &PlantData<T>,
+    prm: &FitnessParams,
+    genes: &[T; GENES],
+) -> Option<(T::Mask, T, [T; NU / 2])> {
+    let (q, r) = weights(p, genes);
+    let (ok, kx, kd) = gains_mask(p, &q, &r, prm.sda_iters as usize)?;
+    let (acc, amp) = match &p.truth {
+        Some(t) => simulate_on_truth(p, t, &kx, &kd, prm),
+        None => simulate(p, &kx, &kd, prm),
+    };
+    Some((ok, acc, amp))
+}
+
+/// The closed loop of the compensator and the design plant `p` with the gains `kx`, `kd`.
+fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -> (T, [T; NU / 2]) {
     let n = p.n;
     let at = transpose(&p.a, n, n);
     let mut x = vec![T::ZERO; n];
@@ -447,24 +610,33 @@ pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENE
         std::mem::swap(&mut x, &mut xn);
         std::mem::swap(&mut zx, &mut zxn);
         if k >= start {
-            for i in 0..NY {
-                let v = y[i] / p.y_scale[i];
-                acc += v * v;
-            }
-            for (j, a) in amp.iter_mut().enumerate() {
-                let v = (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]).sqrt();
-                if v > *a {
-                    *a = v;
-                }
-            }
+            accumulate(p, &y, &u, &mut acc, &mut amp);
         }
     }
-    finish(p, prm, acc, amp, fail)
+    (acc, amp)
+}
+
+/// One sample of the window: `acc += sum_i (y_i / y_max_i)^2`, `amp_j = max(amp_j, |u pair j|)`.
+fn accumulate<T: Num>(
+    p: &PlantData<T>,
+    y: &[T; NY],
+    u: &[T; NU],
+    acc: &mut T,
+    amp: &mut [T; NU / 2],
+) {
+    for i in 0..NY {
+        let v = y[i] / p.y_scale[i];
+        *acc += v * v;
+    }
+    for (j, a) in amp.iter_mut().enumerate() {
+        let v = (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]).sqrt();
+        *a = T::select(v.gt(*a), v, *a);
+    }
 }
 
 /// The fitness from the window's sum of squared normalized outputs `acc` and the largest
 /// amplitude of each harmonic pair `amp`.
-fn finish<T: Real>(
+pub(crate) fn finish<T: Real>(
     p: &PlantData<T>,
     prm: &FitnessParams,
     acc: T,
@@ -500,9 +672,9 @@ fn finish<T: Real>(
 
 /// The closed loop of the compensator (predictor on the design plant `p`) with the truth plant
 /// `t` (sparse `A`): the window's sum of squared normalized outputs and the largest amplitude of
-/// each harmonic pair. The same sequence as the design-plant loop of [`evaluate`]: command from
+/// each harmonic pair. The same sequence as the design-plant loop ([`simulate`]): command from
 /// the predicted state, outputs of the truth, innovation against the prediction, updates.
-fn simulate_on_truth<T: Real>(
+fn simulate_on_truth<T: Num>(
     p: &PlantData<T>,
     t: &super::TruthPlant<T>,
     kx: &[T],
@@ -587,16 +759,7 @@ fn simulate_on_truth<T: Real>(
         std::mem::swap(&mut xt, &mut xtn);
         std::mem::swap(&mut zx, &mut zxn);
         if k >= start {
-            for i in 0..NY {
-                let v = y[i] / p.y_scale[i];
-                acc += v * v;
-            }
-            for (j, a) in amp.iter_mut().enumerate() {
-                let v = (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]).sqrt();
-                if v > *a {
-                    *a = v;
-                }
-            }
+            accumulate(p, &y, &u, &mut acc, &mut amp);
         }
     }
     (acc, amp)

@@ -33,9 +33,10 @@
 
 pub mod gpu;
 pub mod kernel;
+pub mod lanes;
 
 use crate::compute::{Backend, ComputeError, Resolved};
-use kernel::Real;
+use kernel::Num;
 use rayon::prelude::*;
 
 /// Number of genes: `log10(alpha_1..6)` then `log10(beta_1..6)`.
@@ -123,7 +124,7 @@ impl TruthPlant<f64> {
         }
     }
 
-    fn cast<T: Real>(&self) -> TruthPlant<T> {
+    fn cast<T: Num>(&self) -> TruthPlant<T> {
         let v = |x: &[f64]| x.iter().map(|&e| T::from_f64(e)).collect::<Vec<T>>();
         TruthPlant {
             n: self.n,
@@ -173,7 +174,7 @@ impl TruthPlant<f64> {
 
 impl PlantData<f64> {
     /// The same data rounded to another precision.
-    pub fn cast<T: Real>(&self) -> PlantData<T> {
+    pub fn cast<T: Num>(&self) -> PlantData<T> {
         let v = |x: &[f64]| x.iter().map(|&e| T::from_f64(e)).collect::<Vec<T>>();
         let a6 = |x: &[f64; 6]| x.map(T::from_f64);
         PlantData {
@@ -305,16 +306,19 @@ pub struct Eval {
     pub ok: bool,
 }
 
-/// f32 CPU evaluation of every candidate (rayon; the same arithmetic as the shader).
+/// f32 CPU evaluation of every candidate (the same arithmetic as the shader): batches of
+/// [`lanes::LANES`] candidates, one per lane, over rayon; each result is bit-identical to the
+/// per-candidate `kernel::evaluate::<f32>`.
 pub fn evaluate_cpu_f32(
     plant: &PlantData<f64>,
     prm: &FitnessParams,
     genes: &[[f64; GENES]],
 ) -> Vec<Eval> {
     let p32 = plant.cast::<f32>();
+    let pl = plant.cast::<lanes::Lanes>();
     genes
-        .par_iter()
-        .map(|g| kernel::evaluate(&p32, prm, &g.map(|v| v as f32)))
+        .par_chunks(lanes::LANES)
+        .flat_map_iter(|c| lanes::evaluate_batch(&pl, &p32, prm, c))
         .collect()
 }
 
