@@ -162,19 +162,59 @@ fn alive<M: Mask>(ok: M) -> Option<M> {
     ok.any().then_some(ok)
 }
 
-/// `out = a (r x k) * b (k x c)`. Loop order i, l, j (contiguous inner loop, vectorizable); each
-/// entry still sums over `l` in increasing order, as the shader does.
-fn matmul_into<T: Num>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize, c: usize) {
-    out[..r * c].fill(T::ZERO);
-    for i in 0..r {
-        let row = &mut out[i * c..(i + 1) * c];
-        for l in 0..k {
-            let f = a[i * k + l];
-            for (o, v) in row.iter_mut().zip(&b[l * c..(l + 1) * c]) {
-                *o += f * *v;
-            }
+/// `W` entries `j0..j0 + W` of a row of a matrix product: `sum_l fa(l) b[l][j]` over
+/// `l = 0..k`, in increasing `l` from 0 (the shader's order), with the `W` sums in registers.
+#[inline(always)]
+fn row_block<T: Num, const W: usize>(
+    fa: impl Fn(usize) -> T,
+    b: &[T],
+    k: usize,
+    c: usize,
+    j0: usize,
+) -> [T; W] {
+    let mut acc = [T::ZERO; W];
+    for l in 0..k {
+        let f = fa(l);
+        let row = &b[l * c + j0..l * c + j0 + W];
+        for q in 0..W {
+            acc[q] += f * row[q];
         }
     }
+    acc
+}
+
+/// `out (r x c) = A B` with `A[i][l] = fa(i, l)` (r x k) and `b` (k x c), by blocks of 4, 2, 1
+/// columns ([`row_block`]).
+#[inline(always)]
+fn gemm_into<T: Num>(
+    out: &mut [T],
+    fa: impl Fn(usize, usize) -> T,
+    b: &[T],
+    r: usize,
+    k: usize,
+    c: usize,
+) {
+    for i in 0..r {
+        let row = &mut out[i * c..(i + 1) * c];
+        let mut j0 = 0;
+        while j0 + 4 <= c {
+            row[j0..j0 + 4].copy_from_slice(&row_block::<T, 4>(|l| fa(i, l), b, k, c, j0));
+            j0 += 4;
+        }
+        if j0 + 2 <= c {
+            row[j0..j0 + 2].copy_from_slice(&row_block::<T, 2>(|l| fa(i, l), b, k, c, j0));
+            j0 += 2;
+        }
+        if j0 < c {
+            row[j0] = row_block::<T, 1>(|l| fa(i, l), b, k, c, j0)[0];
+        }
+    }
+}
+
+/// `out = a (r x k) * b (k x c)`; each entry sums over `l` in increasing order, as the shader
+/// does.
+fn matmul_into<T: Num>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize, c: usize) {
+    gemm_into(out, |i, l| a[i * k + l], b, r, k, c);
 }
 
 /// `a (r x k) * b (k x c)` ([`matmul_into`]).
@@ -186,16 +226,7 @@ fn matmul<T: Num>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
 
 /// `out = a' (a is k x r) * b (k x c)`, summed over `l` in increasing order.
 fn matmul_tn_into<T: Num>(out: &mut [T], a: &[T], b: &[T], k: usize, r: usize, c: usize) {
-    out[..r * c].fill(T::ZERO);
-    for l in 0..k {
-        let brow = &b[l * c..(l + 1) * c];
-        for i in 0..r {
-            let f = a[l * r + i];
-            for (o, v) in out[i * c..(i + 1) * c].iter_mut().zip(brow) {
-                *o += f * *v;
-            }
-        }
-    }
+    gemm_into(out, |i, l| a[l * r + i], b, r, k, c);
 }
 
 /// `a' (a is k x r) * b (k x c)` ([`matmul_tn_into`]).
@@ -299,24 +330,33 @@ pub(crate) fn solve2<T: Num>(
             }
         }
     }
+    // Back substitution, row k of X from the rows below: each entry `r[k][j] - sum_l w[k][l]
+    // r[l][j]` (l increasing), times 1 / w[k][k]; rows of R contiguous in the inner loop.
     for k in (0..n).rev() {
         let inv = T::ONE / w[k * n + k];
-        for j in 0..c {
-            let mut s1 = r1[k * c + j];
-            for l in k + 1..n {
-                s1 -= w[k * n + l] * r1[l * c + j];
-            }
-            r1[k * c + j] = s1 * inv;
-            if two {
-                let mut s2 = r2[k * c + j];
-                for l in k + 1..n {
-                    s2 -= w[k * n + l] * r2[l * c + j];
-                }
-                r2[k * c + j] = s2 * inv;
-            }
+        let wk = &w[k * n..(k + 1) * n];
+        back_row(r1, wk, k, n, c, inv);
+        if two {
+            back_row(r2, wk, k, n, c, inv);
         }
     }
     ok
+}
+
+/// Row `k` of the back substitution of [`solve2`] on `r` (n x c): `r[k] = (r[k] - sum_{l > k}
+/// w_k[l] r[l]) inv`.
+fn back_row<T: Num>(r: &mut [T], wk: &[T], k: usize, n: usize, c: usize, inv: T) {
+    let (head, tail) = r.split_at_mut((k + 1) * c);
+    let rk = &mut head[k * c..];
+    for l in k + 1..n {
+        let f = wk[l];
+        for (s, v) in rk.iter_mut().zip(&tail[(l - k - 1) * c..(l - k) * c]) {
+            *s -= f * *v;
+        }
+    }
+    for s in rk.iter_mut() {
+        *s = *s * inv;
+    }
 }
 
 fn symmetrize<T: Num>(m: &mut [T], n: usize) {
