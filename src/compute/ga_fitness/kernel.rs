@@ -570,13 +570,156 @@ pub(crate) fn closed_loop<T: Num>(
     Some((ok, acc, amp))
 }
 
-/// The closed loop of the compensator and the design plant `p` with the gains `kx`, `kd`.
-fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -> (T, [T; NU / 2]) {
+/// `s_r += sum_j m[i0 + r][j] v[j]` for the `R` rows from `i0` of `m` (`v.len()` columns),
+/// `j` increasing: a block of a matrix-vector product, its `R` sums in registers.
+#[inline(always)]
+fn dot_rows<T: Num, const R: usize>(m: &[T], v: &[T], i0: usize, s: &mut [T; R]) {
+    let cols = v.len();
+    for j in 0..cols {
+        let vj = v[j];
+        for r in 0..R {
+            s[r] += m[(i0 + r) * cols + j] * vj;
+        }
+    }
+}
+
+/// [`dot_rows`] for two vectors at once: `sv += M v`, `sw += M w` on the block.
+#[inline(always)]
+fn dot_rows2<T: Num, const R: usize>(
+    m: &[T],
+    v: &[T],
+    w: &[T],
+    i0: usize,
+    sv: &mut [T; R],
+    sw: &mut [T; R],
+) {
+    let cols = v.len();
+    for j in 0..cols {
+        let (vj, wj) = (v[j], w[j]);
+        for r in 0..R {
+            let a = m[(i0 + r) * cols + j];
+            sv[r] += a * vj;
+            sw[r] += a * wj;
+        }
+    }
+}
+
+/// Run `$f::<T, R>(i0, args)` over the rows `0..$rows` by blocks of `R = 2` (then 1).
+macro_rules! row_blocks {
+    ($rows:expr, $f:ident($($arg:expr),*)) => {{
+        let mut i0 = 0;
+        while i0 + 2 <= $rows {
+            $f::<T, 2>(i0, $($arg),*);
+            i0 += 2;
+        }
+        if i0 < $rows {
+            $f::<T, 1>(i0, $($arg),*);
+        }
+    }};
+}
+
+/// The state of the closed loop of [`simulate`]: plant `x`, predictor `zx`, `zd`.
+struct LoopState<'a, T> {
+    p: &'a PlantData<T>,
+    x: Vec<T>,
+    zx: Vec<T>,
+    zd: [T; NY],
+}
+
+/// Rows `i0..i0 + R` of the command `u = -(K_x zx + K_d zd)`.
+#[inline(always)]
+fn command_rows<T: Num, const R: usize>(
+    i0: usize,
+    st: &LoopState<T>,
+    kx: &[T],
+    kd: &[T],
+    u: &mut [T; NU],
+) {
+    let mut s = [T::ZERO; R];
+    dot_rows(kx, &st.zx, i0, &mut s);
+    dot_rows(kd, &st.zd, i0, &mut s);
+    for r in 0..R {
+        u[i0 + r] = -s[r];
+    }
+}
+
+/// Rows `i0..i0 + R` of the outputs `y = y0 + C x + D u` and the innovation
+/// `e = y - (zd + C zx + D u)`.
+#[inline(always)]
+fn output_rows<T: Num, const R: usize>(
+    i0: usize,
+    st: &LoopState<T>,
+    u: &[T; NU],
+    y: &mut [T; NY],
+    e: &mut [T; NY],
+) {
+    let p = st.p;
+    let mut sy: [T; R] = std::array::from_fn(|r| p.y0[i0 + r]);
+    let mut sz: [T; R] = std::array::from_fn(|r| st.zd[i0 + r]);
+    dot_rows2(&p.c, &st.x, &st.zx, i0, &mut sy, &mut sz);
+    for j in 0..NU {
+        for r in 0..R {
+            let du = p.d[(i0 + r) * NU + j] * u[j];
+            sy[r] += du;
+            sz[r] += du;
+        }
+    }
+    for r in 0..R {
+        y[i0 + r] = sy[r];
+        e[i0 + r] = sy[r] - sz[r];
+    }
+}
+
+/// Rows `i0..i0 + R` of `x' = A x + B u` and `zx' = A zx + B u + L_x e`, each entry summed in
+/// the shader's order (A terms, then B, then L).
+#[inline(always)]
+fn state_rows<T: Num, const R: usize>(
+    i0: usize,
+    st: &LoopState<T>,
+    u: &[T; NU],
+    e: &[T; NY],
+    xn: &mut [T],
+    zxn: &mut [T],
+) {
+    let p = st.p;
+    let mut sx = [T::ZERO; R];
+    let mut sz = [T::ZERO; R];
+    dot_rows2(&p.a, &st.x, &st.zx, i0, &mut sx, &mut sz);
+    for j in 0..NU {
+        for r in 0..R {
+            let bu = p.b[(i0 + r) * NU + j] * u[j];
+            sx[r] += bu;
+            sz[r] += bu;
+        }
+    }
+    dot_rows(&p.l[..p.n * NY], e, i0, &mut sz);
+    xn[i0..i0 + R].copy_from_slice(&sx);
+    zxn[i0..i0 + R].copy_from_slice(&sz);
+}
+
+/// Rows `i0..i0 + R` of `zd' = zd + L_d e`, in place.
+#[inline(always)]
+fn disturbance_rows<T: Num, const R: usize>(i0: usize, st: &mut LoopState<T>, e: &[T; NY]) {
+    let mut s: [T; R] = std::array::from_fn(|r| st.zd[i0 + r]);
+    dot_rows(&st.p.l[st.p.n * NY..], e, i0, &mut s);
+    st.zd[i0..i0 + R].copy_from_slice(&s);
+}
+
+/// The closed loop of the compensator and the design plant `p` with the gains `kx`, `kd`, by
+/// blocks of rows ([`dot_rows`]), each sum in the shader's order.
+fn simulate<T: Num>(
+    p: &PlantData<T>,
+    kx: &[T],
+    kd: &[T],
+    prm: &FitnessParams,
+) -> (T, [T; NU / 2]) {
     let n = p.n;
-    let at = transpose(&p.a, n, n);
-    let mut x = vec![T::ZERO; n];
-    let mut zx = vec![T::ZERO; n];
-    let mut zd = [T::ZERO; NY];
+    let mut st = LoopState {
+        p,
+        x: vec![T::ZERO; n],
+        zx: vec![T::ZERO; n],
+        zd: [T::ZERO; NY],
+    };
     let mut xn = vec![T::ZERO; n];
     let mut zxn = vec![T::ZERO; n];
     let mut acc = T::ZERO;
@@ -585,70 +728,14 @@ fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -
     let start = steps.saturating_sub(prm.window as usize);
     for k in 0..steps {
         let mut u = [T::ZERO; NU];
-        for (i, ui) in u.iter_mut().enumerate() {
-            let mut s = T::ZERO;
-            for j in 0..n {
-                s += kx[i * n + j] * zx[j];
-            }
-            for j in 0..NY {
-                s += kd[i * NY + j] * zd[j];
-            }
-            *ui = -s;
-        }
+        row_blocks!(NU, command_rows(&st, kx, kd, &mut u));
         let mut y = [T::ZERO; NY];
         let mut e = [T::ZERO; NY];
-        for i in 0..NY {
-            let mut sy = p.y0[i];
-            let mut sz = zd[i];
-            for j in 0..n {
-                sy += p.c[i * n + j] * x[j];
-                sz += p.c[i * n + j] * zx[j];
-            }
-            for j in 0..NU {
-                let du = p.d[i * NU + j] * u[j];
-                sy += du;
-                sz += du;
-            }
-            y[i] = sy;
-            e[i] = sy - sz;
-        }
-        // x' = A x + B u, zx' = A zx + B u + L_x e: column by column (A' rows contiguous),
-        // each entry still summed in the shader's order (A terms, then B, then L).
-        xn.fill(T::ZERO);
-        zxn.fill(T::ZERO);
-        for j in 0..n {
-            let (xj, zj) = (x[j], zx[j]);
-            for ((xo, zo), a) in xn
-                .iter_mut()
-                .zip(zxn.iter_mut())
-                .zip(&at[j * n..(j + 1) * n])
-            {
-                *xo += *a * xj;
-                *zo += *a * zj;
-            }
-        }
-        for i in 0..n {
-            let (mut sx, mut sz) = (xn[i], zxn[i]);
-            for j in 0..NU {
-                let bu = p.b[i * NU + j] * u[j];
-                sx += bu;
-                sz += bu;
-            }
-            for j in 0..NY {
-                sz += p.l[i * NY + j] * e[j];
-            }
-            xn[i] = sx;
-            zxn[i] = sz;
-        }
-        for i in 0..NY {
-            let mut s = zd[i];
-            for j in 0..NY {
-                s += p.l[(n + i) * NY + j] * e[j];
-            }
-            zd[i] = s;
-        }
-        std::mem::swap(&mut x, &mut xn);
-        std::mem::swap(&mut zx, &mut zxn);
+        row_blocks!(NY, output_rows(&st, &u, &mut y, &mut e));
+        row_blocks!(n, state_rows(&st, &u, &e, &mut xn, &mut zxn));
+        row_blocks!(NY, disturbance_rows(&mut st, &e));
+        std::mem::swap(&mut st.x, &mut xn);
+        std::mem::swap(&mut st.zx, &mut zxn);
         if k >= start {
             accumulate(p, &y, &u, &mut acc, &mut amp);
         }
