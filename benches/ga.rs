@@ -1,14 +1,18 @@
 //! GA fitness throughput (criterion): population 1024 on the 12-state lagged test plant
 //! (`hhc::hhc::lqg::examples::lagged_plant(0.05, 3)`), default fitness (10 SDA steps, 200
-//! closed-loop samples); the f32 CPU kernel (rayon over all cores), the f64 reference, and the
-//! WGSL shader when an adapter exists (skipped otherwise). Throughput is reported in
-//! candidates (elements) per second.
+//! closed-loop samples); the f32 CPU kernel (`cpu_f32`: lane-batched, rayon over all cores), the
+//! per-candidate scalar f32 kernel it reproduces bit for bit (`cpu_f32_scalar`, rayon), the f64
+//! reference, and the WGSL shader when an adapter exists (skipped otherwise). Throughput is
+//! reported in candidates (elements) per second.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use hhc::compute::ga_fitness::{evaluate_cpu_f32, evaluate_f64, gpu, FitnessParams, GENES};
+use hhc::compute::ga_fitness::{
+    evaluate_cpu_f32, evaluate_f64, gpu, kernel, Eval, FitnessParams, GENES,
+};
 use hhc::hhc::lqg::examples::lagged_plant;
 use hhc::hhc::lqg::{fitness_plant, kalman, NoiseOptions};
 use rand::{Rng, SeedableRng};
+use rayon::prelude::*;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -26,6 +30,15 @@ fn bench_fitness(c: &mut Criterion) {
     g.throughput(Throughput::Elements(genes.len() as u64));
     g.bench_function("cpu_f32", |b| {
         b.iter(|| evaluate_cpu_f32(black_box(&data), &prm, &genes))
+    });
+    let p32 = data.cast::<f32>();
+    g.bench_function("cpu_f32_scalar", |b| {
+        b.iter(|| {
+            genes
+                .par_iter()
+                .map(|c| kernel::evaluate(black_box(&p32), &prm, &c.map(|v| v as f32)))
+                .collect::<Vec<Eval>>()
+        })
     });
     g.bench_function("cpu_f64_reference", |b| {
         b.iter(|| evaluate_f64(black_box(&data), &prm, &genes))

@@ -244,3 +244,52 @@ fn fitness_on_a_truth_plant() {
         }
     }
 }
+
+/// The lane-batched `evaluate_cpu_f32` gives every candidate exactly (bit for bit, NaN equal to
+/// NaN) the per-candidate scalar f32 kernel's `Eval`: 1021 random candidates in [-3, 3] (not a
+/// multiple of the lane count) and failing ones (all genes NaN, one gene NaN, overflowing state
+/// weights: the synthesis fails; vanishing input weights), on the lagged plant.
+#[test]
+fn lane_batched_cpu_f32_fitness_is_bit_identical_to_the_scalar_kernel() {
+    use hhc::compute::ga_fitness::{kernel, lanes::LANES};
+    use rand::{Rng, SeedableRng};
+    let p = lagged_plant(0.05, 3).unwrap();
+    let est = kalman(&p, &NoiseOptions::default()).unwrap();
+    let data = fitness_plant(&p, &est, None).unwrap();
+    let prm = FitnessParams::default();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut genes: Vec<[f64; GENES]> = (0..1021)
+        .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
+        .collect();
+    let mut one_nan = genes[1];
+    one_nan[7] = f64::NAN;
+    let mut huge_q = [0.0; GENES];
+    huge_q[..6].fill(30.0);
+    let mut tiny_r = [0.0; GENES];
+    tiny_r[6..].fill(-30.0);
+    for (k, g) in [[f64::NAN; GENES], one_nan, huge_q, tiny_r]
+        .into_iter()
+        .enumerate()
+    {
+        genes.insert(100 * k + 5, g);
+    }
+    assert_ne!(genes.len() % LANES, 0);
+    let p32 = data.cast::<f32>();
+    let fast = evaluate_cpu_f32(&data, &prm, &genes);
+    assert_eq!(fast.len(), genes.len());
+    let bits = |v: f64| v.to_bits();
+    let mut failed = 0;
+    for (k, (g, e)) in genes.iter().zip(&fast).enumerate() {
+        let s = kernel::evaluate(&p32, &prm, &g.map(|v| v as f32));
+        assert!(
+            s.ok == e.ok
+                && bits(s.fitness) == bits(e.fitness)
+                && bits(s.residual) == bits(e.residual)
+                && bits(s.max_amp_rad) == bits(e.max_amp_rad),
+            "candidate {k}: scalar {s:?}, batched {e:?}"
+        );
+        failed += usize::from(!s.ok);
+    }
+    println!("{} candidates, {failed} failed", genes.len());
+    assert!(failed >= 3 && failed < genes.len() / 2);
+}

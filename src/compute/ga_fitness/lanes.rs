@@ -201,7 +201,7 @@ mod tests {
     /// fail: NaN genes, overflowing weights (synthesis fails), vanishing input weights.
     fn candidates() -> Vec<[f64; GENES]> {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        let mut g: Vec<[f64; GENES]> = (0..203)
+        let mut g: Vec<[f64; GENES]> = (0..202)
             .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
             .collect();
         let mut one_nan = g[0];
