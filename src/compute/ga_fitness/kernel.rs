@@ -20,15 +20,17 @@ pub use super::num::{Mask, Num, Real};
 use super::{Eval, FitnessParams, PlantData, GENES, NU, NY};
 
 /// `Some(ok)` while some lane is still ok, `None` once none is.
+#[inline(always)]
 fn alive<M: Mask>(ok: M) -> Option<M> {
     ok.any().then_some(ok)
 }
 
-/// `W` entries `j0..j0 + W` of a row of a matrix product: `sum_l fa(l) b[l][j]` over
+/// `W` entries `j0..j0 + W` of a row of a matrix product: `sum_l a[a0 + l sl] b[l][j]` over
 /// `l = 0..k`, in increasing `l` from 0 (the shader's order), with the `W` sums in registers.
 #[inline(always)]
 fn row_block<T: Num, const W: usize>(
-    fa: impl Fn(usize) -> T,
+    a: &[T],
+    (a0, sl): (usize, usize),
     b: &[T],
     k: usize,
     c: usize,
@@ -36,7 +38,7 @@ fn row_block<T: Num, const W: usize>(
 ) -> [T; W] {
     let mut acc = [T::ZERO; W];
     for l in 0..k {
-        let f = fa(l);
+        let f = a[a0 + l * sl];
         let row = &b[l * c + j0..l * c + j0 + W];
         for q in 0..W {
             acc[q] += f * row[q];
@@ -45,41 +47,43 @@ fn row_block<T: Num, const W: usize>(
     acc
 }
 
-/// `out (r x c) = A B` with `A[i][l] = fa(i, l)` (r x k) and `b` (k x c), by blocks of 4, 2, 1
-/// columns ([`row_block`]).
+/// `out (r x c) = A B` with `A[i][l] = a[i si + l sl]` (r x k) and `b` (k x c), by blocks of 4,
+/// 2, 1 columns ([`row_block`]).
 #[inline(always)]
 fn gemm_into<T: Num>(
     out: &mut [T],
-    fa: impl Fn(usize, usize) -> T,
+    a: &[T],
+    (si, sl): (usize, usize),
     b: &[T],
-    r: usize,
-    k: usize,
-    c: usize,
+    (r, k, c): (usize, usize, usize),
 ) {
     for i in 0..r {
         let row = &mut out[i * c..(i + 1) * c];
+        let ai = (i * si, sl);
         let mut j0 = 0;
         while j0 + 4 <= c {
-            row[j0..j0 + 4].copy_from_slice(&row_block::<T, 4>(|l| fa(i, l), b, k, c, j0));
+            row[j0..j0 + 4].copy_from_slice(&row_block::<T, 4>(a, ai, b, k, c, j0));
             j0 += 4;
         }
         if j0 + 2 <= c {
-            row[j0..j0 + 2].copy_from_slice(&row_block::<T, 2>(|l| fa(i, l), b, k, c, j0));
+            row[j0..j0 + 2].copy_from_slice(&row_block::<T, 2>(a, ai, b, k, c, j0));
             j0 += 2;
         }
         if j0 < c {
-            row[j0] = row_block::<T, 1>(|l| fa(i, l), b, k, c, j0)[0];
+            row[j0] = row_block::<T, 1>(a, ai, b, k, c, j0)[0];
         }
     }
 }
 
 /// `out = a (r x k) * b (k x c)`; each entry sums over `l` in increasing order, as the shader
 /// does.
+#[inline(always)]
 fn matmul_into<T: Num>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize, c: usize) {
-    gemm_into(out, |i, l| a[i * k + l], b, r, k, c);
+    gemm_into(out, a, (k, 1), b, (r, k, c));
 }
 
 /// `a (r x k) * b (k x c)` ([`matmul_into`]).
+#[inline(always)]
 fn matmul<T: Num>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
     let mut out = vec![T::ZERO; r * c];
     matmul_into(&mut out, a, b, r, k, c);
@@ -87,11 +91,13 @@ fn matmul<T: Num>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
 }
 
 /// `out = a' (a is k x r) * b (k x c)`, summed over `l` in increasing order.
+#[inline(always)]
 fn matmul_tn_into<T: Num>(out: &mut [T], a: &[T], b: &[T], k: usize, r: usize, c: usize) {
-    gemm_into(out, |i, l| a[l * r + i], b, r, k, c);
+    gemm_into(out, a, (1, r), b, (r, k, c));
 }
 
 /// `a' (a is k x r) * b (k x c)` ([`matmul_tn_into`]).
+#[inline(always)]
 fn matmul_tn<T: Num>(a: &[T], b: &[T], k: usize, r: usize, c: usize) -> Vec<T> {
     let mut out = vec![T::ZERO; r * c];
     matmul_tn_into(&mut out, a, b, k, r, c);
@@ -99,6 +105,7 @@ fn matmul_tn<T: Num>(a: &[T], b: &[T], k: usize, r: usize, c: usize) -> Vec<T> {
 }
 
 /// `t` = transpose of an r x c matrix.
+#[inline(always)]
 fn transpose_into<T: Num>(t: &mut [T], a: &[T], r: usize, c: usize) {
     for i in 0..r {
         for j in 0..c {
@@ -108,6 +115,7 @@ fn transpose_into<T: Num>(t: &mut [T], a: &[T], r: usize, c: usize) {
 }
 
 /// Transpose of an r x c matrix.
+#[inline(always)]
 fn transpose<T: Num>(a: &[T], r: usize, c: usize) -> Vec<T> {
     let mut t = vec![T::ZERO; r * c];
     transpose_into(&mut t, a, r, c);
@@ -115,6 +123,7 @@ fn transpose<T: Num>(a: &[T], r: usize, c: usize) -> Vec<T> {
 }
 
 /// Swap `v[a]` and `v[b]` in the lanes of `m`.
+#[inline(always)]
 fn swap_where<T: Num>(v: &mut [T], a: usize, b: usize, m: T::Mask) {
     let (x, y) = (v[a], v[b]);
     v[a] = T::select(m, y, x);
@@ -123,6 +132,7 @@ fn swap_where<T: Num>(v: &mut [T], a: usize, b: usize, m: T::Mask) {
 
 /// `dst -= f src`, except in the lanes of `skip` (where `f == 0`: the scalar kernel skips the
 /// row there, which keeps a `-0` or a non-finite entry as it is).
+#[inline(always)]
 fn sub_scaled<T: Num>(dst: &mut [T], src: &[T], f: T, skip: T::Mask) {
     if skip.any() {
         for (d, s) in dst.iter_mut().zip(src) {
@@ -138,6 +148,7 @@ fn sub_scaled<T: Num>(dst: &mut [T], src: &[T], f: T, skip: T::Mask) {
 /// Solve `W [X1 X2] = [R1 R2]` in place by Gaussian elimination with partial pivoting (`W` is
 /// n x n, `R1`, `R2` n x c; pass an empty `r2` for one right-hand side). False (in a lane) when a
 /// pivot is zero or not finite; the other lanes go on (a scalar returns at once).
+#[inline(always)]
 pub(crate) fn solve2<T: Num>(
     w: &mut [T],
     r1: &mut [T],
@@ -207,6 +218,7 @@ pub(crate) fn solve2<T: Num>(
 
 /// Row `k` of the back substitution of [`solve2`] on `r` (n x c): `r[k] = (r[k] - sum_{l > k}
 /// w_k[l] r[l]) inv`.
+#[inline(always)]
 fn back_row<T: Num>(r: &mut [T], wk: &[T], k: usize, n: usize, c: usize, inv: T) {
     let (head, tail) = r.split_at_mut((k + 1) * c);
     let rk = &mut head[k * c..];
@@ -221,6 +233,7 @@ fn back_row<T: Num>(r: &mut [T], wk: &[T], k: usize, n: usize, c: usize, inv: T)
     }
 }
 
+#[inline(always)]
 fn symmetrize<T: Num>(m: &mut [T], n: usize) {
     let half = T::from_f64(0.5);
     for i in 0..n {
@@ -243,6 +256,7 @@ pub fn sda<T: Real>(f: &[T], g: &[T], h: &[T], n: usize, iters: usize) -> Option
 
 /// [`sda`] per lane: the lanes that succeeded and `X`; `None` when no lane did. The work
 /// buffers are allocated once.
+#[inline(always)]
 fn sda_mask<T: Num>(
     f: &[T],
     g: &[T],
@@ -281,7 +295,10 @@ fn sda_mask<T: Num>(
         symmetrize(&mut gk, n);
         symmetrize(&mut hk, n);
     }
-    let ok = alive(hk.iter().fold(ok, |m, v| m & v.finite()))?;
+    for v in &hk {
+        ok = ok & v.finite();
+    }
+    let ok = alive(ok)?;
     Some((ok, hk))
 }
 
@@ -297,6 +314,7 @@ pub fn gains<T: Real>(
 }
 
 /// [`gains`] per lane: the lanes that succeeded, `K_x`, `K_d`; `None` when no lane did.
+#[inline(always)]
 fn gains_mask<T: Num>(
     p: &PlantData<T>,
     q: &[T; NY],
@@ -335,8 +353,13 @@ fn gains_mask<T: Num>(
     let brs = matmul(&p.b, &rs, n, NU, n);
     let mut g = matmul(&p.b, &rb, n, NU, n);
     let srs = matmul_tn(&st, &rs, NU, n, n);
-    let f: Vec<T> = p.a.iter().zip(&brs).map(|(a, x)| *a - *x).collect();
-    let mut h: Vec<T> = hq.iter().zip(&srs).map(|(a, x)| *a - *x).collect();
+    let (mut f, mut h) = (p.a.clone(), hq);
+    for (v, x) in f.iter_mut().zip(&brs) {
+        *v = *v - *x;
+    }
+    for (v, x) in h.iter_mut().zip(&srs) {
+        *v = *v - *x;
+    }
     symmetrize(&mut g, n);
     symmetrize(&mut h, n);
     let (ok_x, x) = sda_mask(&f, &g, &h, n, iters)?;
@@ -381,6 +404,7 @@ fn gains_mask<T: Num>(
 
 /// Weights of eqs. 3.10-3.11 from the genes `log10(alpha_1..6, beta_1..6)`:
 /// `q_i = alpha_i^2 / y_max_i^2`, `r_i = beta_i^2 / u_max_i^2`.
+#[inline(always)]
 pub fn weights<T: Num>(p: &PlantData<T>, genes: &[T; GENES]) -> ([T; NY], [T; NU]) {
     let mut q = [T::ZERO; NY];
     let mut r = [T::ZERO; NU];
@@ -418,6 +442,7 @@ pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENE
 /// The gains and the closed loop of [`evaluate`], per lane: the lanes whose synthesis succeeded,
 /// the window's sum of squared normalized outputs and the largest amplitude of each harmonic
 /// pair (reduce each lane with [`finish`]); `None` when no lane's synthesis succeeded.
+#[inline(always)]
 pub(crate) fn closed_loop<T: Num>(
     p: &PlantData<T>,
     prm: &FitnessParams,
@@ -516,8 +541,9 @@ fn output_rows<T: Num, const R: usize>(
     e: &mut [T; NY],
 ) {
     let p = st.p;
-    let mut sy: [T; R] = std::array::from_fn(|r| p.y0[i0 + r]);
-    let mut sz: [T; R] = std::array::from_fn(|r| st.zd[i0 + r]);
+    let (mut sy, mut sz) = ([T::ZERO; R], [T::ZERO; R]);
+    sy.copy_from_slice(&p.y0[i0..i0 + R]);
+    sz.copy_from_slice(&st.zd[i0..i0 + R]);
     dot_rows2(&p.c, &st.x, &st.zx, i0, &mut sy, &mut sz);
     for j in 0..NU {
         for r in 0..R {
@@ -562,13 +588,15 @@ fn state_rows<T: Num, const R: usize>(
 /// Rows `i0..i0 + R` of `zd' = zd + L_d e`, in place.
 #[inline(always)]
 fn disturbance_rows<T: Num, const R: usize>(i0: usize, st: &mut LoopState<T>, e: &[T; NY]) {
-    let mut s: [T; R] = std::array::from_fn(|r| st.zd[i0 + r]);
+    let mut s = [T::ZERO; R];
+    s.copy_from_slice(&st.zd[i0..i0 + R]);
     dot_rows(&st.p.l[st.p.n * NY..], e, i0, &mut s);
     st.zd[i0..i0 + R].copy_from_slice(&s);
 }
 
 /// The closed loop of the compensator and the design plant `p` with the gains `kx`, `kd`, by
 /// blocks of rows ([`dot_rows`]), each sum in the shader's order.
+#[inline(always)]
 fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -> (T, [T; NU / 2]) {
     let n = p.n;
     let mut st = LoopState {
@@ -601,6 +629,7 @@ fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -
 }
 
 /// One sample of the window: `acc += sum_i (y_i / y_max_i)^2`, `amp_j = max(amp_j, |u pair j|)`.
+#[inline(always)]
 fn accumulate<T: Num>(
     p: &PlantData<T>,
     y: &[T; NY],
@@ -658,6 +687,7 @@ pub(crate) fn finish<T: Real>(
 /// `t` (sparse `A`): the window's sum of squared normalized outputs and the largest amplitude of
 /// each harmonic pair. The same sequence as the design-plant loop ([`simulate`]): command from
 /// the predicted state, outputs of the truth, innovation against the prediction, updates.
+#[inline(always)]
 fn simulate_on_truth<T: Num>(
     p: &PlantData<T>,
     t: &super::TruthPlant<T>,

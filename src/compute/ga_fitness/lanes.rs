@@ -9,8 +9,12 @@
 
 use super::kernel::{self, Mask, Num};
 use super::{Eval, FitnessParams, PlantData, GENES};
+use rayon::prelude::*;
 use std::ops::{Add, AddAssign, BitAnd, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 use wide::{f32x8, CmpEq, CmpGt};
+
+#[cfg(target_arch = "x86_64")]
+mod avx;
 
 /// Candidates per batch: the lanes of [`Lanes`].
 pub const LANES: usize = 8;
@@ -29,18 +33,6 @@ impl Lanes {
     /// `v` in every lane.
     pub fn splat(v: f32) -> Self {
         Self(f32x8::splat(v))
-    }
-
-    /// The lanes as an array.
-    pub fn to_array(self) -> [f32; LANES] {
-        self.0.to_array()
-    }
-}
-
-impl LaneMask {
-    /// Lane `l`.
-    fn lane(self, l: usize) -> bool {
-        self.0.move_mask() & (1 << l) != 0
     }
 }
 
@@ -115,7 +107,7 @@ impl Num for Lanes {
         Self(self.0.abs())
     }
     fn exp10(self) -> Self {
-        Self(f32x8::new(self.to_array().map(<f32 as Num>::exp10)))
+        Self(f32x8::new(self.0.to_array().map(<f32 as Num>::exp10)))
     }
     #[inline(always)]
     fn gt(self, o: Self) -> LaneMask {
@@ -146,38 +138,88 @@ impl Num for Lanes {
     }
 }
 
-/// The [`Eval`]s of up to [`LANES`] candidates (`genes`, not empty) in one batch: `pl` is the plant
-/// in every lane (`PlantData::cast::<Lanes>`), `p32` the same plant in f32. A short batch is
+/// A lane type of the batched kernel: [`LANES`] f32 lanes ([`Lanes`]; with AVX, `avx::Avx`).
+pub(crate) trait LaneVec: Num {
+    /// From one value per lane.
+    fn from_array(a: [f32; LANES]) -> Self;
+    /// One value per lane.
+    fn to_array(self) -> [f32; LANES];
+    /// Lane `l` of a mask.
+    fn lane(m: Self::Mask, l: usize) -> bool;
+}
+
+impl LaneVec for Lanes {
+    #[inline(always)]
+    fn from_array(a: [f32; LANES]) -> Self {
+        Self(f32x8::new(a))
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f32; LANES] {
+        self.0.to_array()
+    }
+    #[inline(always)]
+    fn lane(m: LaneMask, l: usize) -> bool {
+        m.0.move_mask() & (1 << l) != 0
+    }
+}
+
+/// The [`Eval`]s of up to [`LANES`] candidates (`genes`, not empty) in one batch: `pl` is the
+/// plant in every lane (`PlantData::cast::<V>`), `p32` the same plant in f32. A short batch is
 /// padded with its last candidate, whose extra results are dropped.
-pub(crate) fn evaluate_batch(
-    pl: &PlantData<Lanes>,
+#[inline(always)]
+fn batch<V: LaneVec>(
+    pl: &PlantData<V>,
     p32: &PlantData<f32>,
     prm: &FitnessParams,
     genes: &[[f64; GENES]],
 ) -> Vec<Eval> {
     let fail = kernel::fail_eval(prm);
     let last = genes.len().min(LANES) - 1;
-    let g: [Lanes; GENES] = std::array::from_fn(|i| {
-        Lanes(f32x8::new(std::array::from_fn(|l| {
-            genes[l.min(last)][i] as f32
-        })))
+    let g: [V; GENES] = std::array::from_fn(|i| {
+        V::from_array(std::array::from_fn(|l| genes[l.min(last)][i] as f32))
     });
     let Some((ok, acc, amp)) = kernel::closed_loop(pl, prm, &g) else {
         return vec![fail; last + 1];
     };
+    let (acc, amp) = (acc.to_array(), amp.map(V::to_array));
     (0..=last)
         .map(|l| {
-            if !ok.lane(l) {
+            if !V::lane(ok, l) {
                 return fail;
             }
-            kernel::finish(
-                p32,
-                prm,
-                acc.to_array()[l],
-                amp.map(|a| a.to_array()[l]),
-                fail,
-            )
+            kernel::finish(p32, prm, acc[l], amp.map(|a| a[l]), fail)
         })
+        .collect()
+}
+
+/// [`batch`] with the portable [`Lanes`] (SSE2 on x86-64).
+pub(crate) fn evaluate_batch(
+    pl: &PlantData<Lanes>,
+    p32: &PlantData<f32>,
+    prm: &FitnessParams,
+    genes: &[[f64; GENES]],
+) -> Vec<Eval> {
+    batch(pl, p32, prm, genes)
+}
+
+/// Every candidate, by batches of [`LANES`] over rayon: AVX lanes where the CPU has them, else
+/// [`Lanes`]. The results do not depend on which.
+pub(crate) fn evaluate(
+    plant: &PlantData<f64>,
+    prm: &FitnessParams,
+    genes: &[[f64; GENES]],
+) -> Vec<Eval> {
+    let p32 = plant.cast::<f32>();
+    #[cfg(target_arch = "x86_64")]
+    if std::env::var_os("HHC_GA_NO_AVX").is_none() {
+        if let Some(v) = avx::evaluate(plant, &p32, prm, genes) {
+            return v;
+        }
+    }
+    let pl = plant.cast::<Lanes>();
+    genes
+        .par_chunks(LANES)
+        .flat_map_iter(|c| evaluate_batch(&pl, &p32, prm, c))
         .collect()
 }
 
@@ -221,7 +263,8 @@ mod tests {
 
     /// The lane-batched f32 evaluation gives each candidate exactly the per-candidate scalar
     /// f32 kernel's result, on the design plant and on two truth plants (the design plant
-    /// itself; its input gain reversed, where most loops diverge); the
+    /// itself; its input gain reversed, where most loops diverge), through `evaluate_cpu_f32` (AVX
+    /// lanes where the CPU has them) and the portable [`Lanes`]; the
     /// candidates include synthesis failures and diverged loops.
     #[test]
     fn ga_fitness_lanes_are_bit_identical_to_the_scalar_kernel() {
@@ -251,6 +294,12 @@ mod tests {
                 .map(|g| kernel::evaluate(&p32, &prm, &g.map(|v| v as f32)))
                 .collect();
             let lanes = evaluate_cpu_f32(plant, &prm, &genes);
+            let pl = plant.cast::<Lanes>();
+            let portable: Vec<Eval> = genes
+                .chunks(LANES)
+                .flat_map(|c| evaluate_batch(&pl, &p32, &prm, c))
+                .collect();
+            assert_eq!(portable.len(), genes.len());
             assert_eq!(lanes.len(), genes.len());
             let (mut synth_failed, mut diverged) = (0, 0);
             for (k, g) in genes.iter().enumerate() {
@@ -259,6 +308,12 @@ mod tests {
                     "{name} {k}: {:?} vs {:?}",
                     scalar[k],
                     lanes[k]
+                );
+                assert!(
+                    same(&scalar[k], &portable[k]),
+                    "{name} {k}: {:?} vs portable {:?}",
+                    scalar[k],
+                    portable[k]
                 );
                 if !scalar[k].ok {
                     match kernel::closed_loop(&p32, &prm, &g.map(|v| v as f32)) {

@@ -319,12 +319,7 @@ pub fn evaluate_cpu_f32(
     prm: &FitnessParams,
     genes: &[[f64; GENES]],
 ) -> Vec<Eval> {
-    let p32 = plant.cast::<f32>();
-    let pl = plant.cast::<lanes::Lanes>();
-    genes
-        .par_chunks(lanes::LANES)
-        .flat_map_iter(|c| lanes::evaluate_batch(&pl, &p32, prm, c))
-        .collect()
+    lanes::evaluate(plant, prm, genes)
 }
 
 /// f64 reference evaluation (rayon).
