@@ -355,10 +355,10 @@ fn gains_mask<T: Num>(
     let srs = matmul_tn(&st, &rs, NU, n, n);
     let (mut f, mut h) = (p.a.clone(), hq);
     for (v, x) in f.iter_mut().zip(&brs) {
-        *v = *v - *x;
+        *v -= *x;
     }
     for (v, x) in h.iter_mut().zip(&srs) {
-        *v = *v - *x;
+        *v -= *x;
     }
     symmetrize(&mut g, n);
     symmetrize(&mut h, n);

@@ -1,11 +1,15 @@
-//! The lane-batched CPU f32 fitness: [`LANES`] candidates at once, one per lane of a
-//! [`Lanes`] value (structure of arrays), through the generic kernel of [`super::kernel`].
+//! The lane-batched CPU f32 fitness: [`LANES`] candidates at once, one per SIMD lane
+//! (structure of arrays), through the generic kernel of [`super::kernel`]. The lane type is
+//! `avx::Avx` (256-bit AVX, detected at run time, x86-64) or else the portable [`Lanes`]
+//! (`wide::f32x8`: two SSE2 registers on a plain x86-64 build); `HHC_GA_NO_AVX=1` forces the
+//! portable one.
 //!
 //! Every lane runs exactly the scalar f32 kernel's sequence of operations: the arithmetic is
-//! elementwise IEEE f32 (`wide::f32x8` SIMD: no FMA contraction; the negation flips the sign
-//! bit as the scalar one does), the pivot search and row swaps of the solves are per lane (masks and selects), and a
+//! elementwise IEEE f32 (no FMA contraction; the negation flips the sign bit as the scalar one
+//! does), the pivot search and row swaps of the solves are per lane (masks and selects), and a
 //! failed lane keeps computing garbage that is discarded. So each candidate's [`Eval`] is
-//! bit-identical to `kernel::evaluate::<f32>` on it (`tests`, and `tests/hhc_ga.rs`).
+//! bit-identical to `kernel::evaluate::<f32>` on it, whichever lane type runs (`tests`, and
+//! `tests/hhc_ga.rs`).
 
 use super::kernel::{self, Mask, Num};
 use super::{Eval, FitnessParams, PlantData, GENES};

@@ -28,12 +28,12 @@
 //!    sacrificed for the others); that is a bad fitness, not a failure.
 //!
 //! **Implementations**: [`evaluate_cpu_f32`] (f32, the same arithmetic as the shader;
-//! lane-batched: [`lanes::LANES`] candidates at once, one per SIMD lane, rayon over the batches,
-//! each result bit-identical to the per-candidate `kernel::evaluate::<f32>`), [`evaluate_f64`]
-//! (the reference, same code in f64, per candidate), and [`gpu::evaluate`] (one invocation per
-//! candidate). [`evaluate`] picks by backend. The kernel ([`kernel`]) is written once over a
-//! number type with per-lane comparisons and selects, so that the scalar and the lane-batched
-//! versions are the same code.
+//! lane-batched: [`lanes::LANES`] candidates at once, one per SIMD lane, AVX where the CPU has
+//! it, rayon over the batches; each result bit-identical to the per-candidate
+//! `kernel::evaluate::<f32>`), [`evaluate_f64`] (the reference, same code in f64, per
+//! candidate), and [`gpu::evaluate`] (one invocation per candidate). [`evaluate`] picks by
+//! backend. The kernel ([`kernel`]) is written once over a number type with per-lane
+//! comparisons and selects, so that the scalar and the lane-batched versions are the same code.
 
 pub mod gpu;
 pub mod kernel;
