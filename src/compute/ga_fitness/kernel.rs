@@ -1,206 +1,240 @@
-//! The per-candidate fitness kernel, written once over a precision `T` ([`Real`]: `f32` for the
-//! CPU twin of the shader, `f64` for the reference). `shaders/ga_fitness.wgsl` is a line-by-line
-//! transcription of [`evaluate`]; keep the two in step (same loops, same operation order).
+//! The per-candidate fitness kernel, written once over a number type `T` ([`Num`]): `f32` for the
+//! CPU twin of the shader, `f64` for the reference, and [`super::lanes::Lanes`] (several f32
+//! candidates at once, one per lane) for the batched CPU path. `shaders/ga_fitness.wgsl` is a
+//! transcription of [`evaluate`]; keep the two in step: every sum has the same terms in the same
+//! order (the CPU loops may block or interleave independent sums, as the matrix products and the
+//! closed loop do here, never reorder the terms of one sum).
+//!
+//! Data-dependent control flow goes through the per-lane operations of [`Num`] (comparisons to a
+//! [`Mask`], [`Num::select`], a per-lane pivot row [`Num::Index`]), so that a lane type runs each
+//! lane through exactly the operations of the scalar kernel: for `f32`/`f64` the masks are plain
+//! `bool`s and every branch is the scalar branch. A failure (singular solve, non-finite value)
+//! clears the lane's mask; the kernel stops early only once no lane is left.
 //!
 //! Matrices are dense, row-major (`m[i * cols + j]`), with `m = p = 6` inputs and outputs.
 
 // Index loops on purpose: each loop matches one loop of the WGSL shader.
 #![allow(clippy::needless_range_loop)]
 
+pub use super::num::{Mask, Num, Real};
 use super::{Eval, FitnessParams, PlantData, GENES, NU, NY};
-use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
-/// The arithmetic the kernel needs (implemented for `f32` and `f64`).
-pub trait Real:
-    Copy
-    + PartialOrd
-    + Send
-    + Sync
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
-    + AddAssign
-    + SubAssign
-    + 'static
-{
-    /// 0.
-    const ZERO: Self;
-    /// 1.
-    const ONE: Self;
-    /// Conversion from f64 (rounding for f32).
-    fn from_f64(v: f64) -> Self;
-    /// Conversion to f64 (exact).
-    fn to_f64(self) -> f64;
-    /// Square root.
-    fn sqrt(self) -> Self;
-    /// Absolute value.
-    fn abs(self) -> Self;
-    /// `10^self`, as `exp2(self log2(10))` (the shader's form).
-    fn exp10(self) -> Self;
-    /// Neither NaN nor infinite.
-    fn is_finite(self) -> bool;
+/// `Some(ok)` while some lane is still ok, `None` once none is.
+#[inline(always)]
+fn alive<M: Mask>(ok: M) -> Option<M> {
+    ok.any().then_some(ok)
 }
 
-impl Real for f32 {
-    const ZERO: Self = 0.0;
-    const ONE: Self = 1.0;
-    fn from_f64(v: f64) -> Self {
-        v as f32
+/// `W` entries `j0..j0 + W` of a row of a matrix product: `sum_l a[a0 + l sl] b[l][j]` over
+/// `l = 0..k`, in increasing `l` from 0 (the shader's order), with the `W` sums in registers.
+#[inline(always)]
+fn row_block<T: Num, const W: usize>(
+    a: &[T],
+    (a0, sl): (usize, usize),
+    b: &[T],
+    k: usize,
+    c: usize,
+    j0: usize,
+) -> [T; W] {
+    let mut acc = [T::ZERO; W];
+    for l in 0..k {
+        let f = a[a0 + l * sl];
+        let row = &b[l * c + j0..l * c + j0 + W];
+        for q in 0..W {
+            acc[q] += f * row[q];
+        }
     }
-    fn to_f64(self) -> f64 {
-        f64::from(self)
-    }
-    fn sqrt(self) -> Self {
-        f32::sqrt(self)
-    }
-    fn abs(self) -> Self {
-        f32::abs(self)
-    }
-    fn exp10(self) -> Self {
-        (self * std::f32::consts::LOG2_10).exp2()
-    }
-    fn is_finite(self) -> bool {
-        f32::is_finite(self)
-    }
+    acc
 }
 
-impl Real for f64 {
-    const ZERO: Self = 0.0;
-    const ONE: Self = 1.0;
-    fn from_f64(v: f64) -> Self {
-        v
-    }
-    fn to_f64(self) -> f64 {
-        self
-    }
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
-    fn abs(self) -> Self {
-        f64::abs(self)
-    }
-    fn exp10(self) -> Self {
-        (self * std::f64::consts::LOG2_10).exp2()
-    }
-    fn is_finite(self) -> bool {
-        f64::is_finite(self)
-    }
-}
-
-/// `a (r x k) * b (k x c)`. Loop order i, l, j (contiguous inner loop, vectorizable); each
-/// entry still sums over `l` in increasing order, as the shader does.
-fn matmul<T: Real>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
-    let mut out = vec![T::ZERO; r * c];
+/// `out (r x c) = A B` with `A[i][l] = a[i si + l sl]` (r x k) and `b` (k x c), by blocks of 4,
+/// 2, 1 columns ([`row_block`]).
+#[inline(always)]
+fn gemm_into<T: Num>(
+    out: &mut [T],
+    a: &[T],
+    (si, sl): (usize, usize),
+    b: &[T],
+    (r, k, c): (usize, usize, usize),
+) {
     for i in 0..r {
         let row = &mut out[i * c..(i + 1) * c];
-        for l in 0..k {
-            let f = a[i * k + l];
-            for (o, v) in row.iter_mut().zip(&b[l * c..(l + 1) * c]) {
-                *o += f * *v;
-            }
+        let ai = (i * si, sl);
+        let mut j0 = 0;
+        while j0 + 4 <= c {
+            row[j0..j0 + 4].copy_from_slice(&row_block::<T, 4>(a, ai, b, k, c, j0));
+            j0 += 4;
+        }
+        if j0 + 2 <= c {
+            row[j0..j0 + 2].copy_from_slice(&row_block::<T, 2>(a, ai, b, k, c, j0));
+            j0 += 2;
+        }
+        if j0 < c {
+            row[j0] = row_block::<T, 1>(a, ai, b, k, c, j0)[0];
         }
     }
-    out
 }
 
-/// `a' (a is k x r) * b (k x c)`, summed over `l` in increasing order.
-fn matmul_tn<T: Real>(a: &[T], b: &[T], k: usize, r: usize, c: usize) -> Vec<T> {
+/// `out = a (r x k) * b (k x c)`; each entry sums over `l` in increasing order, as the shader
+/// does.
+#[inline(always)]
+fn matmul_into<T: Num>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize, c: usize) {
+    gemm_into(out, a, (k, 1), b, (r, k, c));
+}
+
+/// `a (r x k) * b (k x c)` ([`matmul_into`]).
+#[inline(always)]
+fn matmul<T: Num>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
     let mut out = vec![T::ZERO; r * c];
-    for l in 0..k {
-        let brow = &b[l * c..(l + 1) * c];
-        for i in 0..r {
-            let f = a[l * r + i];
-            for (o, v) in out[i * c..(i + 1) * c].iter_mut().zip(brow) {
-                *o += f * *v;
-            }
-        }
-    }
+    matmul_into(&mut out, a, b, r, k, c);
     out
 }
 
-/// Transpose of an r x c matrix.
-fn transpose<T: Real>(a: &[T], r: usize, c: usize) -> Vec<T> {
-    let mut t = vec![T::ZERO; r * c];
+/// `out = a' (a is k x r) * b (k x c)`, summed over `l` in increasing order.
+#[inline(always)]
+fn matmul_tn_into<T: Num>(out: &mut [T], a: &[T], b: &[T], k: usize, r: usize, c: usize) {
+    gemm_into(out, a, (1, r), b, (r, k, c));
+}
+
+/// `a' (a is k x r) * b (k x c)` ([`matmul_tn_into`]).
+#[inline(always)]
+fn matmul_tn<T: Num>(a: &[T], b: &[T], k: usize, r: usize, c: usize) -> Vec<T> {
+    let mut out = vec![T::ZERO; r * c];
+    matmul_tn_into(&mut out, a, b, k, r, c);
+    out
+}
+
+/// `t` = transpose of an r x c matrix.
+#[inline(always)]
+fn transpose_into<T: Num>(t: &mut [T], a: &[T], r: usize, c: usize) {
     for i in 0..r {
         for j in 0..c {
             t[j * r + i] = a[i * c + j];
         }
     }
+}
+
+/// Transpose of an r x c matrix.
+#[inline(always)]
+fn transpose<T: Num>(a: &[T], r: usize, c: usize) -> Vec<T> {
+    let mut t = vec![T::ZERO; r * c];
+    transpose_into(&mut t, a, r, c);
     t
 }
 
+/// Swap `v[a]` and `v[b]` in the lanes of `m`.
+#[inline(always)]
+fn swap_where<T: Num>(v: &mut [T], a: usize, b: usize, m: T::Mask) {
+    let (x, y) = (v[a], v[b]);
+    v[a] = T::select(m, y, x);
+    v[b] = T::select(m, x, y);
+}
+
+/// `dst -= f src`, except in the lanes of `skip` (where `f == 0`: the scalar kernel skips the
+/// row there, which keeps a `-0` or a non-finite entry as it is).
+#[inline(always)]
+fn sub_scaled<T: Num>(dst: &mut [T], src: &[T], f: T, skip: T::Mask) {
+    if skip.any() {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = T::select(skip, *d, *d - f * *s);
+        }
+    } else {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d -= f * *s;
+        }
+    }
+}
+
 /// Solve `W [X1 X2] = [R1 R2]` in place by Gaussian elimination with partial pivoting (`W` is
-/// n x n, `R1`, `R2` n x c; pass an empty `r2` for one right-hand side). False when a pivot is
-/// zero or not finite.
-pub(crate) fn solve2<T: Real>(w: &mut [T], r1: &mut [T], r2: &mut [T], n: usize, c: usize) -> bool {
+/// n x n, `R1`, `R2` n x c; pass an empty `r2` for one right-hand side). False (in a lane) when a
+/// pivot is zero or not finite; the other lanes go on (a scalar returns at once).
+#[inline(always)]
+pub(crate) fn solve2<T: Num>(
+    w: &mut [T],
+    r1: &mut [T],
+    r2: &mut [T],
+    n: usize,
+    c: usize,
+) -> T::Mask {
     let two = !r2.is_empty();
+    let mut ok = T::Mask::TRUE;
     for k in 0..n {
-        let mut piv = k;
+        let mut piv = T::index(k);
         let mut best = w[k * n + k].abs();
         for i in k + 1..n {
             let v = w[i * n + k].abs();
-            if v > best {
-                best = v;
-                piv = i;
+            let m = v.gt(best);
+            best = T::select(m, v, best);
+            piv = T::select_index(m, i, piv);
+        }
+        ok = ok & (best.gt(T::ZERO) & best.finite());
+        if !ok.any() {
+            return ok;
+        }
+        for i in k + 1..n {
+            let m = T::index_is(piv, i);
+            if !m.any() {
+                continue;
             }
-        }
-        if !(best > T::ZERO && best.is_finite()) {
-            return false;
-        }
-        if piv != k {
             for j in 0..n {
-                w.swap(k * n + j, piv * n + j);
+                swap_where(w, k * n + j, i * n + j, m);
             }
             for j in 0..c {
-                r1.swap(k * c + j, piv * c + j);
+                swap_where(r1, k * c + j, i * c + j, m);
                 if two {
-                    r2.swap(k * c + j, piv * c + j);
+                    swap_where(r2, k * c + j, i * c + j, m);
                 }
             }
         }
         let inv = T::ONE / w[k * n + k];
         for i in k + 1..n {
             let f = w[i * n + k] * inv;
-            if f == T::ZERO {
+            let skip = f.is_zero();
+            if skip.all() {
                 continue;
             }
-            for j in k..n {
-                let v = w[k * n + j];
-                w[i * n + j] -= f * v;
-            }
-            for j in 0..c {
-                let v1 = r1[k * c + j];
-                r1[i * c + j] -= f * v1;
-                if two {
-                    let v2 = r2[k * c + j];
-                    r2[i * c + j] -= f * v2;
-                }
+            let (top, bot) = w.split_at_mut(i * n);
+            sub_scaled(&mut bot[k..n], &top[k * n + k..(k + 1) * n], f, skip);
+            let (top, bot) = r1.split_at_mut(i * c);
+            sub_scaled(&mut bot[..c], &top[k * c..(k + 1) * c], f, skip);
+            if two {
+                let (top, bot) = r2.split_at_mut(i * c);
+                sub_scaled(&mut bot[..c], &top[k * c..(k + 1) * c], f, skip);
             }
         }
     }
+    // Back substitution, row k of X from the rows below: each entry `r[k][j] - sum_l w[k][l]
+    // r[l][j]` (l increasing), times 1 / w[k][k]; rows of R contiguous in the inner loop.
     for k in (0..n).rev() {
         let inv = T::ONE / w[k * n + k];
-        for j in 0..c {
-            let mut s1 = r1[k * c + j];
-            for l in k + 1..n {
-                s1 -= w[k * n + l] * r1[l * c + j];
-            }
-            r1[k * c + j] = s1 * inv;
-            if two {
-                let mut s2 = r2[k * c + j];
-                for l in k + 1..n {
-                    s2 -= w[k * n + l] * r2[l * c + j];
-                }
-                r2[k * c + j] = s2 * inv;
-            }
+        let wk = &w[k * n..(k + 1) * n];
+        back_row(r1, wk, k, n, c, inv);
+        if two {
+            back_row(r2, wk, k, n, c, inv);
         }
     }
-    true
+    ok
 }
 
-fn symmetrize<T: Real>(m: &mut [T], n: usize) {
+/// Row `k` of the back substitution of [`solve2`] on `r` (n x c): `r[k] = (r[k] - sum_{l > k}
+/// w_k[l] r[l]) inv`.
+#[inline(always)]
+fn back_row<T: Num>(r: &mut [T], wk: &[T], k: usize, n: usize, c: usize, inv: T) {
+    let (head, tail) = r.split_at_mut((k + 1) * c);
+    let rk = &mut head[k * c..];
+    for l in k + 1..n {
+        let f = wk[l];
+        for (s, v) in rk.iter_mut().zip(&tail[(l - k - 1) * c..(l - k) * c]) {
+            *s -= f * *v;
+        }
+    }
+    for s in rk.iter_mut() {
+        *s = *s * inv;
+    }
+}
+
+#[inline(always)]
+fn symmetrize<T: Num>(m: &mut [T], n: usize) {
     let half = T::from_f64(0.5);
     for i in 0..n {
         for j in i + 1..n {
@@ -217,34 +251,55 @@ fn symmetrize<T: Real>(m: &mut [T], n: usize) {
 /// `H_{k+1} = H_k + A_k' H_k W^-1 A_k`, `X = lim H_k`. `None` when `I + G_k H_k` is singular or
 /// an entry is not finite.
 pub fn sda<T: Real>(f: &[T], g: &[T], h: &[T], n: usize, iters: usize) -> Option<Vec<T>> {
+    sda_mask(f, g, h, n, iters).map(|(_, x)| x)
+}
+
+/// [`sda`] per lane: the lanes that succeeded and `X`; `None` when no lane did. The work
+/// buffers are allocated once.
+#[inline(always)]
+fn sda_mask<T: Num>(
+    f: &[T],
+    g: &[T],
+    h: &[T],
+    n: usize,
+    iters: usize,
+) -> Option<(T::Mask, Vec<T>)> {
     let (mut ak, mut gk, mut hk) = (f.to_vec(), g.to_vec(), h.to_vec());
+    let buf = || vec![T::ZERO; n * n];
+    let (mut w, mut v1, mut v2, mut t1, mut t2, mut at) =
+        (buf(), buf(), buf(), buf(), buf(), buf());
+    let mut ok = T::Mask::TRUE;
     for _ in 0..iters {
-        let mut w = matmul(&gk, &hk, n, n, n);
+        matmul_into(&mut w, &gk, &hk, n, n, n);
         for i in 0..n {
             w[i * n + i] += T::ONE;
         }
-        let mut v1 = ak.clone();
-        let mut v2 = gk.clone();
-        if !solve2(&mut w, &mut v1, &mut v2, n, n) {
-            return None;
-        }
+        v1.copy_from_slice(&ak);
+        v2.copy_from_slice(&gk);
+        ok = alive(ok & solve2(&mut w, &mut v1, &mut v2, n, n))?;
         // G += A_k V2 A_k'
-        let av2 = matmul(&ak, &v2, n, n, n);
-        let dg = matmul(&av2, &transpose(&ak, n, n), n, n, n);
-        for (x, d) in gk.iter_mut().zip(&dg) {
+        matmul_into(&mut t1, &ak, &v2, n, n, n);
+        transpose_into(&mut at, &ak, n, n);
+        matmul_into(&mut t2, &t1, &at, n, n, n);
+        for (x, d) in gk.iter_mut().zip(&t2) {
             *x += *d;
         }
         // H += A_k' H_k V1
-        let hv1 = matmul(&hk, &v1, n, n, n);
-        let dh = matmul_tn(&ak, &hv1, n, n, n);
-        for (x, d) in hk.iter_mut().zip(&dh) {
+        matmul_into(&mut t1, &hk, &v1, n, n, n);
+        matmul_tn_into(&mut t2, &ak, &t1, n, n, n);
+        for (x, d) in hk.iter_mut().zip(&t2) {
             *x += *d;
         }
-        ak = matmul(&ak, &v1, n, n, n);
+        matmul_into(&mut t2, &ak, &v1, n, n, n);
+        std::mem::swap(&mut ak, &mut t2);
         symmetrize(&mut gk, n);
         symmetrize(&mut hk, n);
     }
-    hk.iter().all(|v| v.is_finite()).then_some(hk)
+    for v in &hk {
+        ok = ok & v.finite();
+    }
+    let ok = alive(ok)?;
+    Some((ok, hk))
 }
 
 /// The regulator gains of one weight candidate: `(K_x (6 x n), K_d (6 x 6))`, or `None` when the
@@ -255,6 +310,17 @@ pub fn gains<T: Real>(
     r: &[T; NU],
     iters: usize,
 ) -> Option<(Vec<T>, Vec<T>)> {
+    gains_mask(p, q, r, iters).map(|(_, kx, kd)| (kx, kd))
+}
+
+/// [`gains`] per lane: the lanes that succeeded, `K_x`, `K_d`; `None` when no lane did.
+#[inline(always)]
+fn gains_mask<T: Num>(
+    p: &PlantData<T>,
+    q: &[T; NY],
+    r: &[T; NU],
+    iters: usize,
+) -> Option<(T::Mask, Vec<T>, Vec<T>)> {
     let n = p.n;
     // Ru = R + D'QD, S' = D'QC, Hq = C'QC.
     let mut qd = vec![T::ZERO; NY * NU];
@@ -282,18 +348,22 @@ pub fn gains<T: Real>(
     }
     let mut rs = st.clone();
     let mut w = ru.clone();
-    if !solve2(&mut w, &mut rb, &mut rs, NU, n) {
-        return None;
-    }
+    let ok = alive(solve2(&mut w, &mut rb, &mut rs, NU, n))?;
     // F = A - B Rs, G = B Rb, H = Hq - S Rs (S = st').
     let brs = matmul(&p.b, &rs, n, NU, n);
     let mut g = matmul(&p.b, &rb, n, NU, n);
     let srs = matmul_tn(&st, &rs, NU, n, n);
-    let f: Vec<T> = p.a.iter().zip(&brs).map(|(a, x)| *a - *x).collect();
-    let mut h: Vec<T> = hq.iter().zip(&srs).map(|(a, x)| *a - *x).collect();
+    let (mut f, mut h) = (p.a.clone(), hq);
+    for (v, x) in f.iter_mut().zip(&brs) {
+        *v -= *x;
+    }
+    for (v, x) in h.iter_mut().zip(&srs) {
+        *v -= *x;
+    }
     symmetrize(&mut g, n);
     symmetrize(&mut h, n);
-    let x = sda(&f, &g, &h, n, iters)?;
+    let (ok_x, x) = sda_mask(&f, &g, &h, n, iters)?;
+    let ok = alive(ok & ok_x)?;
     // K_x = (Ru + B'XB)^-1 (B'XA + S').
     let xb = matmul(&x, &p.b, n, n, NU);
     let xa = matmul(&x, &p.a, n, n, n);
@@ -305,9 +375,7 @@ pub fn gains<T: Real>(
     for (k, v) in kx.iter_mut().zip(&st) {
         *k += *v;
     }
-    if !solve2(&mut lhs, &mut kx, &mut [], NU, n) {
-        return None;
-    }
+    let ok = alive(ok & solve2(&mut lhs, &mut kx, &mut [], NU, n))?;
     // M = (G'QG + R)^-1 G'Q, K_d = (I + K_x P) M.
     let mut qg = vec![T::ZERO; NY * NU];
     for i in 0..NY {
@@ -325,20 +393,19 @@ pub fn gains<T: Real>(
             mm[i * NY + j] = p.gdc[j * NU + i] * q[j];
         }
     }
-    if !solve2(&mut lhs, &mut mm, &mut [], NU, NY) {
-        return None;
-    }
+    let ok = alive(ok & solve2(&mut lhs, &mut mm, &mut [], NU, NY))?;
     let mut ikp = matmul(&kx, &p.pdc, NU, n, NU);
     for i in 0..NU {
         ikp[i * NU + i] += T::ONE;
     }
     let kd = matmul(&ikp, &mm, NU, NU, NY);
-    Some((kx, kd))
+    Some((ok, kx, kd))
 }
 
 /// Weights of eqs. 3.10-3.11 from the genes `log10(alpha_1..6, beta_1..6)`:
 /// `q_i = alpha_i^2 / y_max_i^2`, `r_i = beta_i^2 / u_max_i^2`.
-pub fn weights<T: Real>(p: &PlantData<T>, genes: &[T; GENES]) -> ([T; NY], [T; NU]) {
+#[inline(always)]
+pub fn weights<T: Num>(p: &PlantData<T>, genes: &[T; GENES]) -> ([T; NY], [T; NU]) {
     let mut q = [T::ZERO; NY];
     let mut r = [T::ZERO; NU];
     for i in 0..NY {
@@ -352,28 +419,192 @@ pub fn weights<T: Real>(p: &PlantData<T>, genes: &[T; GENES]) -> ([T; NY], [T; N
     (q, r)
 }
 
-/// Fitness of one candidate (module docs of [`super`]). The arrays of `p` must have the lengths
-/// that [`PlantData::validate`] checks (this is an internal kernel; it indexes them directly).
-pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENES]) -> Eval {
-    let fail = Eval {
+/// The result of a failed candidate.
+pub(crate) fn fail_eval(prm: &FitnessParams) -> Eval {
+    Eval {
         fitness: prm.fail_fitness,
         residual: f64::NAN,
         max_amp_rad: f64::NAN,
         ok: false,
-    };
-    let (q, r) = weights(p, genes);
-    let Some((kx, kd)) = gains(p, &q, &r, prm.sda_iters as usize) else {
-        return fail;
-    };
-    if let Some(t) = &p.truth {
-        let (acc, amp) = simulate_on_truth(p, t, &kx, &kd, prm);
-        return finish(p, prm, acc, amp, fail);
     }
+}
+
+/// Fitness of one candidate (module docs of [`super`]). The arrays of `p` must have the lengths
+/// that [`PlantData::validate`] checks (this is an internal kernel; it indexes them directly).
+pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENES]) -> Eval {
+    let fail = fail_eval(prm);
+    match closed_loop(p, prm, genes) {
+        Some((_, acc, amp)) => finish(p, prm, acc, amp, fail),
+        None => fail,
+    }
+}
+
+/// The gains and the closed loop of [`evaluate`], per lane: the lanes whose synthesis succeeded,
+/// the window's sum of squared normalized outputs and the largest amplitude of each harmonic
+/// pair (reduce each lane with [`finish`]); `None` when no lane's synthesis succeeded.
+#[inline(always)]
+pub(crate) fn closed_loop<T: Num>(
+    p: &PlantData<T>,
+    prm: &FitnessParams,
+    genes: &[T; GENES],
+) -> Option<(T::Mask, T, [T; NU / 2])> {
+    let (q, r) = weights(p, genes);
+    let (ok, kx, kd) = gains_mask(p, &q, &r, prm.sda_iters as usize)?;
+    let (acc, amp) = match &p.truth {
+        Some(t) => simulate_on_truth(p, t, &kx, &kd, prm),
+        None => simulate(p, &kx, &kd, prm),
+    };
+    Some((ok, acc, amp))
+}
+
+/// `s_r += sum_j m[i0 + r][j] v[j]` for the `R` rows from `i0` of `m` (`v.len()` columns),
+/// `j` increasing: a block of a matrix-vector product, its `R` sums in registers.
+#[inline(always)]
+fn dot_rows<T: Num, const R: usize>(m: &[T], v: &[T], i0: usize, s: &mut [T; R]) {
+    let cols = v.len();
+    for j in 0..cols {
+        let vj = v[j];
+        for r in 0..R {
+            s[r] += m[(i0 + r) * cols + j] * vj;
+        }
+    }
+}
+
+/// [`dot_rows`] for two vectors at once: `sv += M v`, `sw += M w` on the block.
+#[inline(always)]
+fn dot_rows2<T: Num, const R: usize>(
+    m: &[T],
+    v: &[T],
+    w: &[T],
+    i0: usize,
+    sv: &mut [T; R],
+    sw: &mut [T; R],
+) {
+    let cols = v.len();
+    for j in 0..cols {
+        let (vj, wj) = (v[j], w[j]);
+        for r in 0..R {
+            let a = m[(i0 + r) * cols + j];
+            sv[r] += a * vj;
+            sw[r] += a * wj;
+        }
+    }
+}
+
+/// Run `$f::<T, R>(i0, args)` over the rows `0..$rows` by blocks of `R = 2` (then 1).
+macro_rules! row_blocks {
+    ($rows:expr, $f:ident($($arg:expr),*)) => {{
+        let mut i0 = 0;
+        while i0 + 2 <= $rows {
+            $f::<T, 2>(i0, $($arg),*);
+            i0 += 2;
+        }
+        if i0 < $rows {
+            $f::<T, 1>(i0, $($arg),*);
+        }
+    }};
+}
+
+/// The state of the closed loop of [`simulate`]: plant `x`, predictor `zx`, `zd`.
+struct LoopState<'a, T> {
+    p: &'a PlantData<T>,
+    x: Vec<T>,
+    zx: Vec<T>,
+    zd: [T; NY],
+}
+
+/// Rows `i0..i0 + R` of the command `u = -(K_x zx + K_d zd)`.
+#[inline(always)]
+fn command_rows<T: Num, const R: usize>(
+    i0: usize,
+    st: &LoopState<T>,
+    kx: &[T],
+    kd: &[T],
+    u: &mut [T; NU],
+) {
+    let mut s = [T::ZERO; R];
+    dot_rows(kx, &st.zx, i0, &mut s);
+    dot_rows(kd, &st.zd, i0, &mut s);
+    for r in 0..R {
+        u[i0 + r] = -s[r];
+    }
+}
+
+/// Rows `i0..i0 + R` of the outputs `y = y0 + C x + D u` and the innovation
+/// `e = y - (zd + C zx + D u)`.
+#[inline(always)]
+fn output_rows<T: Num, const R: usize>(
+    i0: usize,
+    st: &LoopState<T>,
+    u: &[T; NU],
+    y: &mut [T; NY],
+    e: &mut [T; NY],
+) {
+    let p = st.p;
+    let (mut sy, mut sz) = ([T::ZERO; R], [T::ZERO; R]);
+    sy.copy_from_slice(&p.y0[i0..i0 + R]);
+    sz.copy_from_slice(&st.zd[i0..i0 + R]);
+    dot_rows2(&p.c, &st.x, &st.zx, i0, &mut sy, &mut sz);
+    for j in 0..NU {
+        for r in 0..R {
+            let du = p.d[(i0 + r) * NU + j] * u[j];
+            sy[r] += du;
+            sz[r] += du;
+        }
+    }
+    for r in 0..R {
+        y[i0 + r] = sy[r];
+        e[i0 + r] = sy[r] - sz[r];
+    }
+}
+
+/// Rows `i0..i0 + R` of `x' = A x + B u` and `zx' = A zx + B u + L_x e`, each entry summed in
+/// the shader's order (A terms, then B, then L).
+#[inline(always)]
+fn state_rows<T: Num, const R: usize>(
+    i0: usize,
+    st: &LoopState<T>,
+    u: &[T; NU],
+    e: &[T; NY],
+    xn: &mut [T],
+    zxn: &mut [T],
+) {
+    let p = st.p;
+    let mut sx = [T::ZERO; R];
+    let mut sz = [T::ZERO; R];
+    dot_rows2(&p.a, &st.x, &st.zx, i0, &mut sx, &mut sz);
+    for j in 0..NU {
+        for r in 0..R {
+            let bu = p.b[(i0 + r) * NU + j] * u[j];
+            sx[r] += bu;
+            sz[r] += bu;
+        }
+    }
+    dot_rows(&p.l[..p.n * NY], e, i0, &mut sz);
+    xn[i0..i0 + R].copy_from_slice(&sx);
+    zxn[i0..i0 + R].copy_from_slice(&sz);
+}
+
+/// Rows `i0..i0 + R` of `zd' = zd + L_d e`, in place.
+#[inline(always)]
+fn disturbance_rows<T: Num, const R: usize>(i0: usize, st: &mut LoopState<T>, e: &[T; NY]) {
+    let mut s = [T::ZERO; R];
+    s.copy_from_slice(&st.zd[i0..i0 + R]);
+    dot_rows(&st.p.l[st.p.n * NY..], e, i0, &mut s);
+    st.zd[i0..i0 + R].copy_from_slice(&s);
+}
+
+/// The closed loop of the compensator and the design plant `p` with the gains `kx`, `kd`, by
+/// blocks of rows ([`dot_rows`]), each sum in the shader's order.
+#[inline(always)]
+fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -> (T, [T; NU / 2]) {
     let n = p.n;
-    let at = transpose(&p.a, n, n);
-    let mut x = vec![T::ZERO; n];
-    let mut zx = vec![T::ZERO; n];
-    let mut zd = [T::ZERO; NY];
+    let mut st = LoopState {
+        p,
+        x: vec![T::ZERO; n],
+        zx: vec![T::ZERO; n],
+        zd: [T::ZERO; NY],
+    };
     let mut xn = vec![T::ZERO; n];
     let mut zxn = vec![T::ZERO; n];
     let mut acc = T::ZERO;
@@ -382,89 +613,43 @@ pub fn evaluate<T: Real>(p: &PlantData<T>, prm: &FitnessParams, genes: &[T; GENE
     let start = steps.saturating_sub(prm.window as usize);
     for k in 0..steps {
         let mut u = [T::ZERO; NU];
-        for (i, ui) in u.iter_mut().enumerate() {
-            let mut s = T::ZERO;
-            for j in 0..n {
-                s += kx[i * n + j] * zx[j];
-            }
-            for j in 0..NY {
-                s += kd[i * NY + j] * zd[j];
-            }
-            *ui = -s;
-        }
+        row_blocks!(NU, command_rows(&st, kx, kd, &mut u));
         let mut y = [T::ZERO; NY];
         let mut e = [T::ZERO; NY];
-        for i in 0..NY {
-            let mut sy = p.y0[i];
-            let mut sz = zd[i];
-            for j in 0..n {
-                sy += p.c[i * n + j] * x[j];
-                sz += p.c[i * n + j] * zx[j];
-            }
-            for j in 0..NU {
-                let du = p.d[i * NU + j] * u[j];
-                sy += du;
-                sz += du;
-            }
-            y[i] = sy;
-            e[i] = sy - sz;
-        }
-        // x' = A x + B u, zx' = A zx + B u + L_x e: column by column (A' rows contiguous),
-        // each entry still summed in the shader's order (A terms, then B, then L).
-        xn.fill(T::ZERO);
-        zxn.fill(T::ZERO);
-        for j in 0..n {
-            let (xj, zj) = (x[j], zx[j]);
-            for ((xo, zo), a) in xn
-                .iter_mut()
-                .zip(zxn.iter_mut())
-                .zip(&at[j * n..(j + 1) * n])
-            {
-                *xo += *a * xj;
-                *zo += *a * zj;
-            }
-        }
-        for i in 0..n {
-            let (mut sx, mut sz) = (xn[i], zxn[i]);
-            for j in 0..NU {
-                let bu = p.b[i * NU + j] * u[j];
-                sx += bu;
-                sz += bu;
-            }
-            for j in 0..NY {
-                sz += p.l[i * NY + j] * e[j];
-            }
-            xn[i] = sx;
-            zxn[i] = sz;
-        }
-        for i in 0..NY {
-            let mut s = zd[i];
-            for j in 0..NY {
-                s += p.l[(n + i) * NY + j] * e[j];
-            }
-            zd[i] = s;
-        }
-        std::mem::swap(&mut x, &mut xn);
-        std::mem::swap(&mut zx, &mut zxn);
+        row_blocks!(NY, output_rows(&st, &u, &mut y, &mut e));
+        row_blocks!(n, state_rows(&st, &u, &e, &mut xn, &mut zxn));
+        row_blocks!(NY, disturbance_rows(&mut st, &e));
+        std::mem::swap(&mut st.x, &mut xn);
+        std::mem::swap(&mut st.zx, &mut zxn);
         if k >= start {
-            for i in 0..NY {
-                let v = y[i] / p.y_scale[i];
-                acc += v * v;
-            }
-            for (j, a) in amp.iter_mut().enumerate() {
-                let v = (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]).sqrt();
-                if v > *a {
-                    *a = v;
-                }
-            }
+            accumulate(p, &y, &u, &mut acc, &mut amp);
         }
     }
-    finish(p, prm, acc, amp, fail)
+    (acc, amp)
+}
+
+/// One sample of the window: `acc += sum_i (y_i / y_max_i)^2`, `amp_j = max(amp_j, |u pair j|)`.
+#[inline(always)]
+fn accumulate<T: Num>(
+    p: &PlantData<T>,
+    y: &[T; NY],
+    u: &[T; NU],
+    acc: &mut T,
+    amp: &mut [T; NU / 2],
+) {
+    for i in 0..NY {
+        let v = y[i] / p.y_scale[i];
+        *acc += v * v;
+    }
+    for (j, a) in amp.iter_mut().enumerate() {
+        let v = (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]).sqrt();
+        *a = T::select(v.gt(*a), v, *a);
+    }
 }
 
 /// The fitness from the window's sum of squared normalized outputs `acc` and the largest
 /// amplitude of each harmonic pair `amp`.
-fn finish<T: Real>(
+pub(crate) fn finish<T: Real>(
     p: &PlantData<T>,
     prm: &FitnessParams,
     acc: T,
@@ -500,9 +685,10 @@ fn finish<T: Real>(
 
 /// The closed loop of the compensator (predictor on the design plant `p`) with the truth plant
 /// `t` (sparse `A`): the window's sum of squared normalized outputs and the largest amplitude of
-/// each harmonic pair. The same sequence as the design-plant loop of [`evaluate`]: command from
+/// each harmonic pair. The same sequence as the design-plant loop ([`simulate`]): command from
 /// the predicted state, outputs of the truth, innovation against the prediction, updates.
-fn simulate_on_truth<T: Real>(
+#[inline(always)]
+fn simulate_on_truth<T: Num>(
     p: &PlantData<T>,
     t: &super::TruthPlant<T>,
     kx: &[T],
@@ -587,16 +773,7 @@ fn simulate_on_truth<T: Real>(
         std::mem::swap(&mut xt, &mut xtn);
         std::mem::swap(&mut zx, &mut zxn);
         if k >= start {
-            for i in 0..NY {
-                let v = y[i] / p.y_scale[i];
-                acc += v * v;
-            }
-            for (j, a) in amp.iter_mut().enumerate() {
-                let v = (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]).sqrt();
-                if v > *a {
-                    *a = v;
-                }
-            }
+            accumulate(p, &y, &u, &mut acc, &mut amp);
         }
     }
     (acc, amp)

@@ -27,15 +27,21 @@
 //!    poorly chosen weights may well leave a residual above 1 (a channel with a small alpha is
 //!    sacrificed for the others); that is a bad fitness, not a failure.
 //!
-//! **Implementations**: [`evaluate_cpu_f32`] (rayon over candidates, f32, the same arithmetic
-//! as the shader), [`evaluate_f64`] (the reference, same code in f64), and [`gpu::evaluate`]
-//! (one invocation per candidate). [`evaluate`] picks by backend.
+//! **Implementations**: [`evaluate_cpu_f32`] (f32, the same arithmetic as the shader;
+//! lane-batched: [`lanes::LANES`] candidates at once, one per SIMD lane, AVX where the CPU has
+//! it, rayon over the batches; each result bit-identical to the per-candidate
+//! `kernel::evaluate::<f32>`), [`evaluate_f64`] (the reference, same code in f64, per
+//! candidate), and [`gpu::evaluate`] (one invocation per candidate). [`evaluate`] picks by
+//! backend. The kernel ([`kernel`]) is written once over a number type with per-lane
+//! comparisons and selects, so that the scalar and the lane-batched versions are the same code.
 
 pub mod gpu;
 pub mod kernel;
+pub mod lanes;
+mod num;
 
 use crate::compute::{Backend, ComputeError, Resolved};
-use kernel::Real;
+use kernel::Num;
 use rayon::prelude::*;
 
 /// Number of genes: `log10(alpha_1..6)` then `log10(beta_1..6)`.
@@ -123,7 +129,7 @@ impl TruthPlant<f64> {
         }
     }
 
-    fn cast<T: Real>(&self) -> TruthPlant<T> {
+    fn cast<T: Num>(&self) -> TruthPlant<T> {
         let v = |x: &[f64]| x.iter().map(|&e| T::from_f64(e)).collect::<Vec<T>>();
         TruthPlant {
             n: self.n,
@@ -173,7 +179,7 @@ impl TruthPlant<f64> {
 
 impl PlantData<f64> {
     /// The same data rounded to another precision.
-    pub fn cast<T: Real>(&self) -> PlantData<T> {
+    pub fn cast<T: Num>(&self) -> PlantData<T> {
         let v = |x: &[f64]| x.iter().map(|&e| T::from_f64(e)).collect::<Vec<T>>();
         let a6 = |x: &[f64; 6]| x.map(T::from_f64);
         PlantData {
@@ -305,17 +311,15 @@ pub struct Eval {
     pub ok: bool,
 }
 
-/// f32 CPU evaluation of every candidate (rayon; the same arithmetic as the shader).
+/// f32 CPU evaluation of every candidate (the same arithmetic as the shader): batches of
+/// [`lanes::LANES`] candidates, one per lane, over rayon; each result is bit-identical to the
+/// per-candidate `kernel::evaluate::<f32>`.
 pub fn evaluate_cpu_f32(
     plant: &PlantData<f64>,
     prm: &FitnessParams,
     genes: &[[f64; GENES]],
 ) -> Vec<Eval> {
-    let p32 = plant.cast::<f32>();
-    genes
-        .par_iter()
-        .map(|g| kernel::evaluate(&p32, prm, &g.map(|v| v as f32)))
-        .collect()
+    lanes::evaluate(plant, prm, genes)
 }
 
 /// f64 reference evaluation (rayon).
