@@ -170,8 +170,9 @@ fn rho_inf_below_one_damps_high_modes_only() {
 
 /// Slider-crank driven at 1 rev/s through a revolute joint with a prescribed angle (spherical
 /// crank pin, universal at the slider, prismatic slider): the constraints hold to 1e-8 over one
-/// revolution and the slider follows the closed-form kinematics
-/// `x = r cos th + sqrt(l^2 - r^2 sin^2 th)`.
+/// revolution, the slider follows the closed-form kinematics
+/// `x = r cos th + sqrt(l^2 - r^2 sin^2 th)`, and the work of the drive's reaction torque is
+/// the change of the mechanism's kinetic plus potential energy (power balance).
 #[test]
 fn slider_crank_keeps_constraints() {
     let (r, l): (f64, f64) = (0.5, 1.5);
@@ -247,21 +248,65 @@ fn slider_crank_keeps_constraints() {
     int.initialize(&mut sys).unwrap();
     let mut worst_phi: f64 = 0.0;
     let mut worst_x: f64 = 0.0;
-    for _ in 0..400 {
+    // energy: kinetic plus gravity's potential of the three bodies
+    let bodies = [
+        (crank, 1.0, 0.0, r / 2.0),
+        (rod, 2.0, l / 2.0, 0.0),
+        (slider, 1.0, 0.0, 0.0),
+    ];
+    let energy = |sys: &System| -> f64 {
+        let pe: f64 = bodies
+            .iter()
+            .map(|&(n, mass, cx, cy)| {
+                let node = &sys.nodes[n];
+                let cg = node.x + node.r() * Vector3::new(cx, cy, 0.0);
+                -mass * sys.gravity.dot(&cg)
+            })
+            .sum();
+        sys.kinetic_energy() + pe
+    };
+    // the drive's power into the crank, M_z omega, integrated by the trapezoid rule from
+    // step 20 on (after the start-up of the prescribed motion), against the energy's change
+    let (start, steps) = (20, 400);
+    let (mut e0, mut work, mut p_prev) = (0.0, 0.0, 0.0);
+    let (mut worst_balance, mut swing): (f64, f64) = (0.0, 0.0);
+    for k in 0..steps {
         int.step(&mut sys).unwrap();
         let c = hhc::structure::assembly::constraint_outputs(&sys, sys.t, &sys.lambda);
         worst_phi = worst_phi.max(c.phi.iter().fold(0.0, |m, v| m.max(v.abs())));
         let th = PI / 2.0 + omega * sys.t;
         let x = r * th.cos() + (l * l - r * r * th.sin().powi(2)).sqrt();
         worst_x = worst_x.max((sys.nodes[slider].x.x - x).abs());
+        let power = sys.joint_reaction(0).1.z * omega;
+        let e = energy(&sys);
+        if k == start {
+            e0 = e;
+        } else if k > start {
+            work += 0.5 * (power + p_prev) / 400.0;
+            worst_balance = worst_balance.max((work - (e - e0)).abs());
+            swing = swing.max((e - e0).abs());
+        }
+        p_prev = power;
     }
-    eprintln!("slider-crank: max |Phi| = {worst_phi:.3e}, max slider error {worst_x:.3e} m");
+    eprintln!(
+        "slider-crank: max |Phi| = {worst_phi:.3e}, max slider error {worst_x:.3e} m, \
+         drive work vs energy change: worst {worst_balance:.3e} J of a {swing:.3e} J swing"
+    );
     assert!(worst_phi < 1e-8);
     assert!(worst_x < 1e-8);
-    // reaction at the drive: the torque about z that turns the crank is finite and nonzero
-    let (_, m) = sys.joint_reaction(0);
-    assert!(m.z.is_finite() && m.z.abs() > 0.0);
+    // the drive's work is the change of the mechanism's energy (no dissipation but the
+    // integrator's, small at 400 steps per revolution)
+    assert!(swing > 1.0, "{swing}");
+    assert!(
+        worst_balance < BALANCE_TOL * swing,
+        "{worst_balance} of {swing}"
+    );
 }
+
+/// Relative tolerance of the slider-crank's energy balance: measured 7.9e-5 of the energy swing
+/// (1.4e-3 J of 18 J; the trapezoid rule's error on the drive power at 400 steps per revolution
+/// plus the generalized-alpha dissipation, rho_inf 0.8), with a factor 2.5 of margin.
+const BALANCE_TOL: f64 = 2e-4;
 
 /// A Newton failure names the time and the step; with step cutting the same step succeeds in
 /// sub-steps and lands on the same time.

@@ -63,6 +63,22 @@ fn is_stable_mode(z: nalgebra::Complex<f64>, discrete: bool) -> bool {
     }
 }
 
+/// The SVD of `m` with a bounded number of sweeps: a non-finite entry or no convergence is an
+/// error naming `what` (nalgebra's plain `svd` iterates without limit and never returns on some
+/// overflowed inputs).
+fn bounded_svd(
+    m: DMatrix<f64>,
+    what: &str,
+    u: bool,
+    v: bool,
+) -> Result<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, ControlError> {
+    super::check_finite(what, &m)?;
+    let sweeps = 1000 * m.nrows().max(m.ncols()).max(10);
+    nalgebra::SVD::try_new(m, u, v, f64::EPSILON, sweeps).ok_or_else(|| {
+        ControlError::NoConvergence(format!("{what}: SVD not converged in {sweeps} sweeps"))
+    })
+}
+
 fn sub(m: &DMatrix<f64>, r0: usize, c0: usize, nr: usize, nc: usize) -> DMatrix<f64> {
     m.view((r0, c0), (nr, nc)).clone_owned()
 }
@@ -110,7 +126,7 @@ pub fn stable_unstable_split(sys: &StateSpace) -> Result<Split, ControlError> {
     let ps = (&id - &z) * 0.5;
     let pu = (&id + &z) * 0.5;
     let basis = |p: &DMatrix<f64>, k: usize| -> Result<DMatrix<f64>, ControlError> {
-        let svd = p.clone().svd(true, false);
+        let svd = bounded_svd(p.clone(), "split: spectral projector", true, false)?;
         let sv = &svd.singular_values;
         if sv[k - 1] < 0.5 || (k < n && sv[k] > 1e-6 * sv[0]) {
             return Err(ControlError::Singular(format!(
@@ -167,7 +183,12 @@ struct SqrtBalance {
 fn sqrt_balance(sys: &StateSpace) -> Result<SqrtBalance, ControlError> {
     let rc = super::gram_factor(sys, GramKind::Controllability)?;
     let ro = super::gram_factor(sys, GramKind::Observability)?;
-    let svd = (&ro * rc.transpose()).svd(true, true);
+    let svd = bounded_svd(
+        &ro * rc.transpose(),
+        "Ro Rc' (Hankel singular values)",
+        true,
+        true,
+    )?;
     let sigma: Vec<f64> = svd.singular_values.iter().copied().collect();
     let u = svd.u.unwrap();
     let v = svd.v_t.unwrap().transpose();
@@ -344,4 +365,32 @@ fn spa(
         d: d + &c2 * &xb2,
         dt,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bounded SVD gives the singular values of a known matrix (a rotation times
+    /// diag(3, 2, 1e-9)) and refuses a NaN entry with an error instead of iterating.
+    #[test]
+    fn bounded_svd_is_exact_and_refuses_nan() {
+        let (c, s) = (0.6, 0.8);
+        let r = DMatrix::from_row_slice(3, 3, &[c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0]);
+        let m = &r * DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![3.0, 2.0, 1e-9]));
+        let svd = bounded_svd(m, "test", true, true).unwrap();
+        let sv = &svd.singular_values;
+        for (got, want) in sv.iter().zip([3.0, 2.0, 1e-9]) {
+            assert!((got - want).abs() < 1e-14 * 3.0, "{got} vs {want}");
+        }
+        let mut bad = DMatrix::<f64>::identity(4, 4);
+        bad[(2, 1)] = f64::NAN;
+        match bounded_svd(bad, "test", true, false) {
+            Err(ControlError::NonFinite { row: 3, col: 2, .. }) => {}
+            other => panic!(
+                "not a non-finite error: {:?}",
+                other.map(|s| s.singular_values)
+            ),
+        }
+    }
 }

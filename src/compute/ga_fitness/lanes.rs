@@ -8,8 +8,8 @@
 //! elementwise IEEE f32 (no FMA contraction; the negation flips the sign bit as the scalar one
 //! does), the pivot search and row swaps of the solves are per lane (masks and selects), and a
 //! failed lane keeps computing garbage that is discarded. So each candidate's [`Eval`] is
-//! bit-identical to `kernel::evaluate::<f32>` on it, whichever lane type runs (`tests`, and
-//! `tests/hhc_ga.rs`).
+//! bit-identical to `kernel::evaluate::<f32>` on it, whichever lane type runs
+//! (`tests/ga_fitness_lanes.rs`, both lane types, and `tests/hhc_ga.rs`).
 
 use super::kernel::{self, Mask, Num};
 use super::{Eval, FitnessParams, PlantData, GENES};
@@ -197,7 +197,7 @@ fn batch<V: LaneVec>(
 }
 
 /// [`batch`] with the portable [`Lanes`] (SSE2 on x86-64).
-pub(crate) fn evaluate_batch(
+fn evaluate_batch(
     pl: &PlantData<Lanes>,
     p32: &PlantData<f32>,
     prm: &FitnessParams,
@@ -220,118 +220,28 @@ pub(crate) fn evaluate(
             return v;
         }
     }
+    portable(plant, &p32, prm, genes)
+}
+
+/// Every candidate with the portable [`Lanes`] whatever the CPU (what [`evaluate`] falls back
+/// to without AVX, or with `HHC_GA_NO_AVX=1`); the same results.
+pub fn evaluate_portable(
+    plant: &PlantData<f64>,
+    prm: &FitnessParams,
+    genes: &[[f64; GENES]],
+) -> Vec<Eval> {
+    portable(plant, &plant.cast::<f32>(), prm, genes)
+}
+
+fn portable(
+    plant: &PlantData<f64>,
+    p32: &PlantData<f32>,
+    prm: &FitnessParams,
+    genes: &[[f64; GENES]],
+) -> Vec<Eval> {
     let pl = plant.cast::<Lanes>();
     genes
         .par_chunks(LANES)
-        .flat_map_iter(|c| evaluate_batch(&pl, &p32, prm, c))
+        .flat_map_iter(|c| evaluate_batch(&pl, p32, prm, c))
         .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::compute::ga_fitness::{evaluate_cpu_f32, TruthPlant, NY};
-    use crate::hhc::lqg::examples::lagged_plant;
-    use crate::hhc::lqg::{fitness_plant, kalman, NoiseOptions};
-    use rand::{Rng, SeedableRng};
-
-    /// Bit equality of every field (so NaN equals NaN, and -0 differs from +0).
-    fn same(a: &Eval, b: &Eval) -> bool {
-        a.ok == b.ok
-            && a.fitness.to_bits() == b.fitness.to_bits()
-            && a.residual.to_bits() == b.residual.to_bits()
-            && a.max_amp_rad.to_bits() == b.max_amp_rad.to_bits()
-    }
-
-    /// Random genes in [-3, 3] (a count that is no multiple of the lanes) and candidates that
-    /// fail: NaN genes, overflowing weights (synthesis fails), vanishing input weights.
-    fn candidates() -> Vec<[f64; GENES]> {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        let mut g: Vec<[f64; GENES]> = (0..202)
-            .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
-            .collect();
-        let mut one_nan = g[0];
-        one_nan[4] = f64::NAN;
-        let mut tiny_r = [0.0; GENES];
-        tiny_r[NY..].fill(-30.0);
-        let mut huge_q = [0.0; GENES];
-        huge_q[..NY].fill(30.0);
-        for (k, c) in [[f64::NAN; GENES], one_nan, tiny_r, huge_q, [30.0; GENES]]
-            .into_iter()
-            .enumerate()
-        {
-            g.insert(17 * k + 3, c);
-        }
-        g
-    }
-
-    /// The lane-batched f32 evaluation gives each candidate exactly the per-candidate scalar
-    /// f32 kernel's result, on the design plant and on two truth plants (the design plant
-    /// itself; its input gain reversed, where most loops diverge), through `evaluate_cpu_f32` (AVX
-    /// lanes where the CPU has them) and the portable [`Lanes`]; the
-    /// candidates include synthesis failures and diverged loops.
-    #[test]
-    fn ga_fitness_lanes_are_bit_identical_to_the_scalar_kernel() {
-        let p = lagged_plant(0.05, 3).unwrap();
-        let est = kalman(&p, &NoiseOptions::default()).unwrap();
-        let plain = fitness_plant(&p, &est, None).unwrap();
-        let same_truth = fitness_plant(&p, &est, Some(&p)).unwrap();
-        let mut flipped = plain.clone();
-        flipped.truth = Some(TruthPlant::from_dense(
-            plain.n,
-            &plain.a,
-            plain.b.iter().map(|v| -v).collect(),
-            plain.c.clone(),
-            plain.d.iter().map(|v| -v).collect(),
-        ));
-        let prm = FitnessParams::default();
-        let genes = candidates();
-        assert_ne!(genes.len() % LANES, 0);
-        for (name, plant) in [
-            ("design", &plain),
-            ("truth", &same_truth),
-            ("flipped", &flipped),
-        ] {
-            let p32 = plant.cast::<f32>();
-            let scalar: Vec<Eval> = genes
-                .iter()
-                .map(|g| kernel::evaluate(&p32, &prm, &g.map(|v| v as f32)))
-                .collect();
-            let lanes = evaluate_cpu_f32(plant, &prm, &genes);
-            let pl = plant.cast::<Lanes>();
-            let portable: Vec<Eval> = genes
-                .chunks(LANES)
-                .flat_map(|c| evaluate_batch(&pl, &p32, &prm, c))
-                .collect();
-            assert_eq!(portable.len(), genes.len());
-            assert_eq!(lanes.len(), genes.len());
-            let (mut synth_failed, mut diverged) = (0, 0);
-            for (k, g) in genes.iter().enumerate() {
-                assert!(
-                    same(&scalar[k], &lanes[k]),
-                    "{name} {k}: {:?} vs {:?}",
-                    scalar[k],
-                    lanes[k]
-                );
-                assert!(
-                    same(&scalar[k], &portable[k]),
-                    "{name} {k}: {:?} vs portable {:?}",
-                    scalar[k],
-                    portable[k]
-                );
-                if !scalar[k].ok {
-                    match kernel::closed_loop(&p32, &prm, &g.map(|v| v as f32)) {
-                        None => synth_failed += 1,
-                        Some(_) => diverged += 1,
-                    }
-                }
-            }
-            let ok = scalar.iter().filter(|e| e.ok).count();
-            println!("{name}: {ok} ok, {synth_failed} synthesis failed, {diverged} diverged");
-            assert!(ok > 0 && synth_failed >= 3);
-            if name == "flipped" {
-                assert!(diverged > 0);
-            }
-        }
-    }
 }

@@ -192,16 +192,15 @@ fn t_matrix_converges_to_the_static_optimum() {
         ramp_revs: 0.0,
         ..RunOptions::default()
     };
-    let run = run_controller(
-        &r,
-        TRIM,
-        &conv(),
-        t_matrix(&p, &weights(), &opts).unwrap(),
-        &opts,
-    )
-    .unwrap();
+    let run = t_matrix_run(&r, &p, &opts);
     check_run(&run, &d.u_opt, &d.y_opt, 1e-8);
     assert!(!run.steady && run.revs == 40, "{} revs", run.revs);
+}
+
+/// The T-matrix controller of the test weights on the test rotor.
+fn t_matrix_run(r: &QuasiStaticRotor, p: &LqgProblem, opts: &RunOptions) -> ControlRun {
+    let ctrl = t_matrix(p, &weights(), opts).unwrap();
+    run_controller(r, TRIM, &conv(), ctrl, opts).unwrap()
 }
 
 /// Until steady: the T-matrix's error shrinks by 0.3 per update, so once two updates in a row
@@ -221,14 +220,7 @@ fn runs_stop_once_steady_within_the_tolerance() {
         ramp_revs: 0.0,
         ..RunOptions::default()
     };
-    let run = run_controller(
-        &r,
-        TRIM,
-        &conv(),
-        t_matrix(&p, &weights(), &opts).unwrap(),
-        &opts,
-    )
-    .unwrap();
+    let run = t_matrix_run(&r, &p, &opts);
     eprintln!("t-matrix steady after {} revolutions", run.revs);
     assert!(
         run.steady && run.revs < 40 && run.revs.is_multiple_of(2),
