@@ -66,3 +66,41 @@ fn hover_energy_balance_and_step_convergence() {
     );
     assert!((tf - t).abs() < 0.01 * tf, "4 deg {t} N vs 2 deg {tf} N");
 }
+
+/// `run_rotor` from strokes with cyclic, as `hhc rotor run --from` a trim at c8513 (theta0 15.5,
+/// theta1c 2.1, theta1s -1.2 deg; default blades, 2 deg steps): started cold at those strokes
+/// the first step's Newton iterations diverge, so the run ramps the cyclic on over a first
+/// revolution from the collective alone; the recorded revolution then runs at the requested
+/// strokes.
+#[test]
+fn run_from_cyclic_strokes_ramps_the_cyclic_on() {
+    use hhc::rotor::history::{run_rotor, RunSpec};
+    use hhc::rotor::swashplate::SwashplateKinematics;
+    let m = RotorModel::load("uh60a").unwrap();
+    let c = Condition::load("c8513").unwrap();
+    let kin = SwashplateKinematics::from_model(&m).unwrap();
+    let u0 = kin.servo_strokes([15.5, 2.1, -1.2].map(f64::to_radians));
+    let opts = AeroelasticOptions {
+        dpsi_deg: 2.0,
+        ..Default::default()
+    };
+    let cold = AeroelasticRotor::new(&m, &flight_of(&m, &c), u0, opts)
+        .and_then(|mut r| r.revolution(&mut |_| u0).map(|_| ()));
+    eprintln!("cold start at the cyclic strokes: {cold:?}");
+    assert!(cold.is_err());
+    let spec = RunSpec {
+        u0_m: u0,
+        dpsi_deg: 2.0,
+        settle_revs: 0,
+        revs: 1,
+        command: None,
+    };
+    let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
+    assert_eq!(run.steps.steps.len(), 180);
+    for s in &run.steps.steps {
+        for (a, b) in s.servo_m.iter().zip(&u0) {
+            assert!((a - b).abs() < 1e-12, "{:?}", s.servo_m);
+        }
+        assert!(s.hub.iter().all(|v| v.is_finite()));
+    }
+}

@@ -86,7 +86,8 @@ pub struct RunSpec<'a> {
     pub u0_m: [f64; 3],
     /// Azimuth step (deg).
     pub dpsi_deg: f64,
-    /// Revolutions marched at `u0_m` before recording.
+    /// Revolutions marched at `u0_m` before recording (after one revolution that ramps the
+    /// cyclic on from the collective alone).
     pub settle_revs: usize,
     /// Revolutions recorded.
     pub revs: usize,
@@ -136,7 +137,20 @@ pub fn run_rotor(
         dpsi_deg: spec.dpsi_deg,
         ..Default::default()
     };
-    let mut r = AeroelasticRotor::new(m, &flight_of(m, c), u0, aopts)?;
+    // Start at the strokes' collective alone and ramp the cyclic on over one revolution
+    // (half cosine): started cold with the trimmed cyclic (2 deg at c8513) the first step's
+    // Newton iterations diverge.
+    let kin = super::SwashplateKinematics::from_model(m)
+        .map_err(super::aeroelastic::AeroelasticError::from)?;
+    let [theta0, _, _] = kin.controls(u0);
+    let u_start = kin.servo_strokes([theta0, 0.0, 0.0]);
+    let mut r = AeroelasticRotor::new(m, &flight_of(m, c), u_start, aopts)?;
+    let n = r.steps_per_rev();
+    r.revolution(&mut |i| {
+        let w = 0.5 * (1.0 - (std::f64::consts::PI * (i + 1) as f64 / n as f64).cos());
+        [0, 1, 2].map(|j| u_start[j] + w * (u0[j] - u_start[j]))
+    })?;
+    progress("ramp", 1, 1, None);
     for k in 0..spec.settle_revs {
         r.revolution(&mut |_| u0)?;
         progress("settle", k + 1, spec.settle_revs, None);
