@@ -138,6 +138,18 @@ fn bad_input_exits_2_naming_the_file_or_flag() {
         &out,
         "--ga-amp-limit-deg",
     );
+    expect_bad(
+        &[
+            "design",
+            "--plant",
+            &plant,
+            "--sensitivity-weight=-1",
+            "--out",
+            o,
+        ],
+        &out,
+        "--sensitivity-weight",
+    );
     let w = tmp.path().join("w.toml");
     std::fs::write(
         &w,

@@ -9,7 +9,7 @@
 
 use super::{compute_error, BackendArg};
 use hhc::error::bad_input;
-use hhc::hhc::ga::tune::{tune, TuneError, TuneOptions};
+use hhc::hhc::ga::tune::{check_sensitivity_weight, tune, TuneError, TuneOptions};
 use hhc::hhc::lqg::{self, DesignFile, LqgProblem, NoiseOptions, Weights};
 use hhc::hhc::plant::Plant;
 use std::path::PathBuf;
@@ -91,12 +91,12 @@ pub fn run(a: DesignArgs) -> anyhow::Result<i32> {
             a.gene_min, a.gene_max
         )));
     }
-    if !(a.sensitivity_weight.is_finite() && a.sensitivity_weight >= 0.0) {
-        return Err(bad_input(format!(
-            "--sensitivity-weight {}: must be finite and >= 0",
+    check_sensitivity_weight(a.sensitivity_weight).map_err(|m| {
+        bad_input(format!(
+            "--sensitivity-weight {}: {m}",
             a.sensitivity_weight
-        )));
-    }
+        ))
+    })?;
     let noise = NoiseOptions {
         meas_noise_rel: a.meas_noise,
         dist_walk_rel: a.dist_walk,

@@ -196,16 +196,6 @@ fn batch<V: LaneVec>(
         .collect()
 }
 
-/// [`batch`] with the portable [`Lanes`] (SSE2 on x86-64).
-fn evaluate_batch(
-    pl: &PlantData<Lanes>,
-    p32: &PlantData<f32>,
-    prm: &FitnessParams,
-    genes: &[[f64; GENES]],
-) -> Vec<Eval> {
-    batch(pl, p32, prm, genes)
-}
-
 /// Every candidate, by batches of [`LANES`] over rayon: AVX lanes where the CPU has them, else
 /// [`Lanes`]. The results do not depend on which.
 pub(crate) fn evaluate(
@@ -213,35 +203,25 @@ pub(crate) fn evaluate(
     prm: &FitnessParams,
     genes: &[[f64; GENES]],
 ) -> Vec<Eval> {
-    let p32 = plant.cast::<f32>();
     #[cfg(target_arch = "x86_64")]
     if std::env::var_os("HHC_GA_NO_AVX").is_none() {
-        if let Some(v) = avx::evaluate(plant, &p32, prm, genes) {
+        if let Some(v) = avx::evaluate(plant, &plant.cast::<f32>(), prm, genes) {
             return v;
         }
     }
-    portable(plant, &p32, prm, genes)
+    evaluate_portable(plant, prm, genes)
 }
 
-/// Every candidate with the portable [`Lanes`] whatever the CPU (what [`evaluate`] falls back
-/// to without AVX, or with `HHC_GA_NO_AVX=1`); the same results.
+/// Every candidate with the portable [`Lanes`] (SSE2 on x86-64) whatever the CPU: what
+/// [`evaluate`] falls back to without AVX, or with `HHC_GA_NO_AVX=1`; the same results.
 pub fn evaluate_portable(
     plant: &PlantData<f64>,
     prm: &FitnessParams,
     genes: &[[f64; GENES]],
 ) -> Vec<Eval> {
-    portable(plant, &plant.cast::<f32>(), prm, genes)
-}
-
-fn portable(
-    plant: &PlantData<f64>,
-    p32: &PlantData<f32>,
-    prm: &FitnessParams,
-    genes: &[[f64; GENES]],
-) -> Vec<Eval> {
-    let pl = plant.cast::<Lanes>();
+    let (pl, p32) = (plant.cast::<Lanes>(), plant.cast::<f32>());
     genes
         .par_chunks(LANES)
-        .flat_map_iter(|c| evaluate_batch(&pl, p32, prm, c))
+        .flat_map_iter(|c| batch(&pl, &p32, prm, c))
         .collect()
 }

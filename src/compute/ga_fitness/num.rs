@@ -76,8 +76,6 @@ pub trait Num:
 pub trait Real: Num<Mask = bool, Index = usize> + PartialOrd {
     /// Conversion to f64 (exact).
     fn to_f64(self) -> f64;
-    /// Neither NaN nor infinite.
-    fn is_finite(self) -> bool;
 }
 
 macro_rules! scalar {
@@ -133,9 +131,6 @@ macro_rules! scalar {
         impl Real for $t {
             fn to_f64(self) -> f64 {
                 f64::from(self)
-            }
-            fn is_finite(self) -> bool {
-                $t::is_finite(self)
             }
         }
     };

@@ -144,6 +144,16 @@ impl DcSensitivity {
     }
 }
 
+/// Check a weight of the dc sensitivity ([`TuneOptions::sensitivity_weight`]): finite and
+/// >= 0; the error says which limit (the caller names the flag or field).
+pub fn check_sensitivity_weight(w: f64) -> Result<(), &'static str> {
+    if w.is_finite() && w >= 0.0 {
+        Ok(())
+    } else {
+        Err("must be finite and >= 0")
+    }
+}
+
 /// Exact fitness of a design from the closed-loop steady state (same definition as the kernel's
 /// with the window at infinity): residual `sum (y_ss/y_max)^2 / sum (y0/y_max)^2` plus the
 /// amplitude penalty of `u_ss`; an unstable loop is an error.
@@ -197,13 +207,12 @@ pub fn tune(
     opts.fitness
         .validate()
         .map_err(|m| LqgError::Input(crate::error::InputError(format!("GA fitness: {m}"))))?;
-    if !(opts.sensitivity_weight.is_finite() && opts.sensitivity_weight >= 0.0) {
-        return Err(LqgError::Input(crate::error::InputError(format!(
-            "sensitivity_weight = {}: must be finite and >= 0",
+    check_sensitivity_weight(opts.sensitivity_weight).map_err(|m| {
+        LqgError::Input(crate::error::InputError(format!(
+            "sensitivity_weight = {}: {m}",
             opts.sensitivity_weight
         )))
-        .into());
-    }
+    })?;
     let data = lqg::fitness_plant(problem, est, check)?;
     let sens = DcSensitivity::new(problem)?;
     let objective = |e: &Eval, w: &Weights| -> f64 {

@@ -14,7 +14,7 @@
 
 use crate::error::InputError;
 use crate::hhc::ga::output::write_tuning;
-use crate::hhc::ga::tune::{tune, TuneOptions};
+use crate::hhc::ga::tune::{check_sensitivity_weight, tune, TuneOptions};
 use crate::hhc::lqg::{self, DesignFile, LqgProblem, NoiseOptions};
 use crate::hhc::plant::Plant;
 use crate::sweep::{CaseInput, Ctx, Study};
@@ -88,12 +88,12 @@ fn prepare(case: &CaseInput) -> Result<Prepared, InputError> {
             s.amp_limit_deg
         )));
     }
-    if !(s.sensitivity_weight.is_finite() && s.sensitivity_weight >= 0.0) {
-        return Err(bad(format!(
-            "sensitivity_weight = {}: must be finite and >= 0",
+    check_sensitivity_weight(s.sensitivity_weight).map_err(|m| {
+        bad(format!(
+            "sensitivity_weight = {}: {m}",
             s.sensitivity_weight
-        )));
-    }
+        ))
+    })?;
     let noise = NoiseOptions {
         dist_walk_rel: s.dist_walk_rel,
         ..Default::default()
