@@ -171,14 +171,9 @@ fn collective_only_rotor_puts_no_in_plane_load_or_moment_on_the_hub() {
     let bs = m.blade_structure.as_mut().unwrap();
     bs.elements = 3;
     bs.order = 3;
-    // The undamped blade without lag spring: with the embedded blade's structural damping, lag
-    // spring and hinge lag damping the in-plane residual is 2.5e-2 N (1.1e-5 of fz), for a reason
-    // not yet identified (docs/rotor.md, known limits).
+    // The embedded lag spring and hinge lag damping, without the blade's stiffness-proportional
+    // damping: with it the in-plane residual is 3.6e-6 of fz (docs/rotor.md, known limits).
     bs.damping_s = 0.0;
-    if let Some(d) = m.lag_damper.as_mut() {
-        d.stiffness_n_per_m = 0.0;
-    }
-    m.hinges.lag_damping_n_m_s_per_rad = 0.0;
     let mut r = RotorStructure::build(&m).unwrap();
     let k = r.kinematics;
     let u0 = k.servo_strokes([2f64.to_radians(), 0.0, 0.0]);
@@ -223,4 +218,64 @@ fn collective_only_rotor_puts_no_in_plane_load_or_moment_on_the_hub() {
         "{moment:e} vs {:e}",
         fz * e / 4.0
     );
+}
+
+/// The start's velocities (`RotorStructure::initialize`): with collective strokes the steady
+/// spin's motion is the rigid rotation, `v = Omega e_z x x` and `omega = Omega e_z` on every
+/// rotating node. The relative-motion difference must return it to the accuracy of the static
+/// solutions: their Newton tolerance (1e-11) over the difference step (2 eps = 7.4e-5 s) bounds
+/// the error near 1e-6 m/s; measured 1.3e-7 m/s and 3.3e-7 rad/s, the same on every blade (the
+/// statics' convergence, not rounding). A forward difference of the whole motion at 1e-5 rad, as
+/// the start used to take, is off by the chord of the arc, `Omega^2 r eps / 2`, 1.1e-3 m/s at
+/// the tip. With cyclic strokes the blades feather with the swashplate: the
+/// feathering rate must match the derivative of the quasi-static pitch, checked against a
+/// central difference of the prescribed kinematics' theta(psi) at 1e-3 relative.
+#[test]
+fn the_start_spins_rigidly_with_collective_and_feathers_with_the_cyclic() {
+    let mut m = uh60a();
+    let bs = m.blade_structure.as_mut().unwrap();
+    bs.elements = 3;
+    bs.order = 3;
+    let mut r = RotorStructure::build(&m).unwrap();
+    let k = r.kinematics;
+    let u = k.servo_strokes([6f64.to_radians(), 0.0, 0.0]);
+    r.set_servo_strokes(0.0, u, 0.0, u);
+    let integ = Integrator::new(0.8, 2f64.to_radians() / m.omega_rad_s).unwrap();
+    r.initialize(&integ).unwrap();
+    let omega = m.omega_rad_s;
+    let (mut dv, mut dw, mut vmax) = (0.0f64, 0.0f64, 0.0f64);
+    for (i, n) in r.system.nodes.iter().enumerate() {
+        if r.nonrotating_nodes.contains(&i) {
+            continue;
+        }
+        let rigid = nalgebra::Vector3::z().cross(&n.x) * omega;
+        let v = n.v.fixed_rows::<3>(0).into_owned();
+        let w = n.v.fixed_rows::<3>(3).into_owned();
+        dv = dv.max((v - rigid).norm());
+        dw = dw.max((w - nalgebra::Vector3::z() * omega).norm());
+        vmax = vmax.max(rigid.norm());
+    }
+    eprintln!("collective start: |v - Omega x r| {dv:.2e} m/s of {vmax:.1} m/s, |w - Omega| {dw:.2e} rad/s");
+    assert!(dv < 1e-6, "{dv:e}");
+    assert!(dw < 1e-6, "{dw:e}");
+
+    // cyclic: blade 1's feathering rate at psi = 0 against the quasi-static pitch theta(psi)
+    let mut r = RotorStructure::build(&m).unwrap();
+    let u = k.servo_strokes([6f64.to_radians(), 0.0, 2f64.to_radians()]);
+    r.set_servo_strokes(0.0, u, 0.0, u);
+    r.initialize(&integ).unwrap();
+    let fj = r.blades[0].feathering_joint;
+    let rate = r.system.joints[fj].revolute_angle(&r.system).1;
+    let eps = 1e-3 / omega;
+    let mut pitch_at = |t: f64| {
+        let mut s = RotorStructure::build(&m).unwrap();
+        s.set_servo_strokes(0.0, u, 0.0, u);
+        s.system.t = t;
+        s.solve_steady().unwrap();
+        s.blade_pitch_rad(0)
+    };
+    let expected = (pitch_at(eps) - pitch_at(-eps)) / (2.0 * eps);
+    eprintln!("cyclic start: feathering rate {rate:.6} rad/s, quasi-static {expected:.6} rad/s");
+    assert!(expected.abs() > 0.1, "the cyclic feathers the blade: {expected}");
+    assert!((rate - expected).abs() < 1e-3 * expected.abs(), "{rate} vs {expected}");
 }

@@ -47,7 +47,7 @@ use crate::structure::{
     BeamBuilder, DamperLaw, Force, Joint, JointKind, NodeId, RigidBody, SectionTable,
     StructureError, System, TimeFn,
 };
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// Errors of building or running the rotor structure.
 #[derive(Debug, thiserror::Error)]
@@ -182,6 +182,10 @@ fn geometry(m: &RotorModel, p: &Parts) -> Geometry {
 }
 
 /// Blade frame at azimuth `psi`: columns radial, tangential (leading edge), up.
+/// Half-width of the central difference of the start's quasi-static relative motion, as a rotor
+/// azimuth (rad): [`RotorStructure::initialize`].
+pub const START_DIFFERENCE_RAD: f64 = 1e-3;
+
 fn arm_frame(psi: f64) -> Matrix3<f64> {
     *Rotation3::from_axis_angle(&Vector3::z_axis(), psi).matrix()
 }
@@ -638,21 +642,56 @@ impl RotorStructure {
 
     /// Put the structure in steady rotation at Omega about the shaft at the current time with the
     /// current servo strokes (steady-spin statics, `structure::statics`), with the velocities of
-    /// that quasi-static path (the difference of the steady solutions at `t` and `t + eps`,
-    /// eps = 1e-5 rad / Omega: blades feathering with the cyclic, swashplate parts at rest),
-    /// then the consistent initial accelerations for `integ`, ready for [`Integrator::step`].
-    /// Returns the Newton iterations of the static solves.
+    /// that quasi-static path, then the consistent initial accelerations for `integ`, ready for
+    /// [`Integrator::step`]. Returns the Newton iterations of the static solves.
+    ///
+    /// The velocities are the exact rigid spin plus the motion relative to the turning hub: with
+    /// `x(t) = R(Omega t) x_r(t)`, `v = Omega e_z x x + R(Omega t) x_r'(t)`, and `x_r'` from a
+    /// central difference of the steady solutions at `t -+ eps` turned back by `-+Omega eps`
+    /// (`eps = `[`START_DIFFERENCE_RAD`]` / Omega`; orientations alike through the rotation
+    /// vector of `q_r(t + eps) q_r(t - eps)^-1`). The relative motion is slow (the blades
+    /// feathering with the cyclic, the swashplate parts at rest) and zero with collective
+    /// strokes, so a wide step can be taken: the rounding of the ~10 m coordinates divided by a
+    /// small time step (a forward difference of the whole motion at 1e-5 rad) put about 1e-8 m/s
+    /// of blade-to-blade noise in the start, which the stiffness-proportional and hinge damping
+    /// turned into hub in-plane loads of 1e-5 of the thrust (`tests/rotor_structure.rs`).
+    /// Non-rotating nodes take the plain central difference.
     pub fn initialize(&mut self, integ: &Integrator) -> Result<usize, RotorError> {
         let mut it = self.solve_steady()?;
         if self.omega_rad_s > 0.0 {
-            let eps = 1e-5 / self.omega_rad_s;
+            let eps = START_DIFFERENCE_RAD / self.omega_rad_s;
             let here = self.system.clone();
-            self.system.t += eps;
-            it += self.solve_steady()?;
-            let ahead = std::mem::replace(&mut self.system, here);
-            for (n, a) in self.system.nodes.iter_mut().zip(&ahead.nodes) {
-                let v = (a.x - n.x) / eps;
-                let w = crate::structure::rotation::log_quat(&(a.q * n.q.inverse())) / eps;
+            let mut at = |me: &mut Self, dt: f64| -> Result<System, RotorError> {
+                me.system = here.clone();
+                me.system.t += dt;
+                it += me.solve_steady()?;
+                Ok(std::mem::replace(&mut me.system, here.clone()))
+            };
+            let ahead = at(self, eps)?;
+            let behind = at(self, -eps)?;
+            let turn = |a: f64| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), a);
+            let (back, fwd) = (turn(-START_DIFFERENCE_RAD), turn(START_DIFFERENCE_RAD));
+            let spin = Vector3::z() * self.omega_rad_s;
+            for (i, (n, (a, b))) in self
+                .system
+                .nodes
+                .iter_mut()
+                .zip(ahead.nodes.iter().zip(&behind.nodes))
+                .enumerate()
+            {
+                let (v, w) = if self.nonrotating_nodes.contains(&i) {
+                    let w = crate::structure::rotation::log_quat(&(a.q * b.q.inverse()));
+                    ((a.x - b.x) / (2.0 * eps), w / (2.0 * eps))
+                } else {
+                    let (xa, xb) = (back * a.x, fwd * b.x);
+                    let w_rel = crate::structure::rotation::log_quat(
+                        &((back * a.q) * (fwd * b.q).inverse()),
+                    );
+                    (
+                        spin.cross(&n.x) + (xa - xb) / (2.0 * eps),
+                        spin + w_rel / (2.0 * eps),
+                    )
+                };
                 n.v.fixed_rows_mut::<3>(0).copy_from(&v);
                 n.v.fixed_rows_mut::<3>(3).copy_from(&w);
             }
