@@ -267,7 +267,7 @@ fn the_start_spins_rigidly_with_collective_and_feathers_with_the_cyclic() {
     let fj = r.blades[0].feathering_joint;
     let rate = r.system.joints[fj].revolute_angle(&r.system).1;
     let eps = 1e-3 / omega;
-    let mut pitch_at = |t: f64| {
+    let pitch_at = |t: f64| {
         let mut s = RotorStructure::build(&m).unwrap();
         s.set_servo_strokes(0.0, u, 0.0, u);
         s.system.t = t;
@@ -276,6 +276,12 @@ fn the_start_spins_rigidly_with_collective_and_feathers_with_the_cyclic() {
     };
     let expected = (pitch_at(eps) - pitch_at(-eps)) / (2.0 * eps);
     eprintln!("cyclic start: feathering rate {rate:.6} rad/s, quasi-static {expected:.6} rad/s");
-    assert!(expected.abs() > 0.1, "the cyclic feathers the blade: {expected}");
-    assert!((rate - expected).abs() < 1e-3 * expected.abs(), "{rate} vs {expected}");
+    assert!(
+        expected.abs() > 0.1,
+        "the cyclic feathers the blade: {expected}"
+    );
+    assert!(
+        (rate - expected).abs() < 1e-3 * expected.abs(),
+        "{rate} vs {expected}"
+    );
 }
