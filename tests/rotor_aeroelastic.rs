@@ -12,6 +12,7 @@ use hhc::model::rotor::RotorModel;
 use hhc::rotor::aeroelastic::{AeroelasticOptions, AeroelasticRotor};
 use hhc::rotor::run::Revolution;
 use hhc::rotor::study::{cold_start_servo, flight_of};
+use std::f64::consts::PI;
 
 fn coarse() -> RotorModel {
     let mut m = RotorModel::load("uh60a").unwrap();
@@ -103,4 +104,131 @@ fn run_from_cyclic_strokes_ramps_the_cyclic_on() {
         }
         assert!(s.hub.iter().all(|v| v.is_finite()));
     }
+}
+
+/// Lag stability with the lag damper alone (hinge lag damping 0): the collective lag mode of the
+/// coupled rotor in hover must decay at the rate the damper predicts. After the loads ramp on
+/// over one revolution (nearly a step for a 3.4-revolution lag period: the drag torque throws
+/// the blades into a lag swing of about +-5 deg about their 5.7 deg mean), the blade-mean lag
+/// angle's successive swings give the damping ratio (least-squares slope of their logarithms)
+/// and the damped frequency.
+///
+/// Reference, from the rotor file and the section table: the rigid blade about the lag hinge at
+/// e, `I = int m (r - e)^2 dr`, `S = int m (r - e) dr`, with the damper's axial spring k and
+/// linear rate c (the table's slope at zero, 21 891 N s/m) at the lever arm a of its attachment
+/// points about the hinge: `nu^2 = e S / I + k a^2 / (I Omega^2)` and `zeta_damper = c a^2 / (2 I
+/// nu Omega)`. Measured (3 elements of order 4, 4 deg steps): zeta 0.0440 against the rigid
+/// estimate 0.0468 (-6 %), damped frequency 0.2858/rev against 0.2822/rev (+1.3 %). The elastic
+/// blade bends in lag, so less of the modal motion strokes the damper than the rigid estimate
+/// assumes, and the air adds a little lag damping in hover (profile and induced drag): the test
+/// takes the measured ratio within -15 % / +0.01 of the damper's estimate and the frequency within
+/// 3 %. A lag mode without damping, or with the assumed hinge damping of the embedded rotor (1e4
+/// N m s/rad, about 32 % of critical), falls far outside.
+#[test]
+fn lag_mode_without_hinge_damping_decays_at_the_dampers_rate() {
+    use hhc::structure::SectionTable;
+    let mut m = coarse();
+    m.hinges.lag_damping_n_m_s_per_rad = 0.0;
+    let c = Condition::load("hover").unwrap();
+    let u = cold_start_servo(&m, &c).unwrap();
+    let mut r = AeroelasticRotor::new(
+        &m,
+        &flight_of(&m, &c),
+        u,
+        AeroelasticOptions {
+            dpsi_deg: 4.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let n = r.steps_per_rev();
+    let mut hist = Vec::new();
+    for k in 0..12 * n {
+        r.command_servos(u);
+        r.step().unwrap();
+        if k >= 2 * n {
+            let lag =
+                (0..m.blades).map(|b| r.rotor.blade_lag_rad(b)).sum::<f64>() / m.blades as f64;
+            hist.push((r.t_s(), lag));
+        }
+    }
+    // extrema (parabolic vertex through three samples)
+    let mut ext = Vec::new();
+    for w in hist.windows(3) {
+        let (y0, y1, y2) = (w[0].1, w[1].1, w[2].1);
+        if (y1 - y0) * (y2 - y1) < 0.0 {
+            let den = y0 - 2.0 * y1 + y2;
+            let d = 0.5 * (y0 - y2) / den;
+            let h = w[1].0 - w[0].0;
+            ext.push((w[1].0 + d * h, y1 - 0.25 * (y0 - y2) * d));
+        }
+    }
+    assert!(ext.len() >= 6, "lag swings found: {}", ext.len());
+    let swings: Vec<f64> = ext.windows(2).map(|p| (p[1].1 - p[0].1).abs()).collect();
+    let k_mean = (swings.len() - 1) as f64 / 2.0;
+    let l_mean = swings.iter().map(|s| s.ln()).sum::<f64>() / swings.len() as f64;
+    let (mut num, mut den) = (0.0, 0.0);
+    for (k, s) in swings.iter().enumerate() {
+        num += (k as f64 - k_mean) * (s.ln() - l_mean);
+        den += (k as f64 - k_mean).powi(2);
+    }
+    let per_half_cycle = num / den; // = -pi zeta / sqrt(1 - zeta^2)
+    let zeta = (-per_half_cycle / PI) / (1.0 + (per_half_cycle / PI).powi(2)).sqrt();
+    let half_period = (ext.last().unwrap().0 - ext[0].0) / (ext.len() - 1) as f64;
+    let omega = m.omega_rad_s;
+    let nu_d = PI / half_period / omega;
+
+    // the rigid-blade reference
+    let t = SectionTable::uh60a(1e9, 1e8).unwrap();
+    let e = m.hinges.lag_offset_m.unwrap_or(m.hinge_offset_m);
+    let (mut s1, mut s2) = (0.0, 0.0);
+    for (k, &a) in t.stations.iter().enumerate() {
+        let b = t
+            .stations
+            .get(k + 1)
+            .copied()
+            .unwrap_or(m.radius_m)
+            .min(m.radius_m);
+        if b <= a {
+            continue;
+        }
+        let mu = t.sections[k].mass[(0, 0)];
+        s1 += mu * ((b - e).powi(2) - (a - e).powi(2)) / 2.0;
+        s2 += mu * ((b - e).powi(3) - (a - e).powi(3)) / 3.0;
+    }
+    let d = m.lag_damper.as_ref().unwrap();
+    let (pa, pb) = (d.hub_point_m, d.blade_point_m);
+    let (dx, dy) = (pb[0] - pa[0], pb[1] - pa[1]);
+    let arm = ((pb[0] - e) * dy - pb[1] * dx).abs() / dx.hypot(dy);
+    let table = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/uh60a_lag_damper.csv"
+    ))
+    .unwrap();
+    let pts: Vec<(f64, f64)> = table
+        .lines()
+        .filter_map(|l| {
+            let mut it = l.split(',');
+            Some((it.next()?.parse().ok()?, it.next()?.parse().ok()?))
+        })
+        .collect();
+    let i0 = pts.iter().position(|p| p.0 == 0.0).unwrap();
+    let rate = (pts[i0 + 1].1 - pts[i0].1) / (pts[i0 + 1].0 - pts[i0].0);
+    let nu = ((e * s1 + d.stiffness_n_per_m * arm * arm / omega.powi(2)) / s2).sqrt();
+    let zeta_damper = rate * arm * arm / (2.0 * s2 * nu * omega);
+    let nu_expected = nu * (1.0 - zeta_damper.powi(2)).sqrt();
+    eprintln!(
+        "lag mode without hinge damping: {} swings {:.2}..{:.2} deg, zeta {zeta:.4} (damper alone {zeta_damper:.4}: c {rate:.0} N s/m, arm {arm:.3} m, I {s2:.0} kg m^2), damped frequency {nu_d:.4}/rev (rigid estimate {nu_expected:.4}/rev)",
+        swings.len(),
+        swings[0].to_degrees(),
+        swings.last().unwrap().to_degrees()
+    );
+    assert!(
+        zeta >= 0.85 * zeta_damper && zeta <= zeta_damper + 0.01,
+        "lag damping {zeta} vs the damper's {zeta_damper}"
+    );
+    assert!(
+        (nu_d - nu_expected).abs() < 0.03 * nu_expected,
+        "lag frequency {nu_d} vs {nu_expected}"
+    );
 }
