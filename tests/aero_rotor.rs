@@ -3,7 +3,8 @@
 
 use hhc::aero::airfoil::by_name;
 use hhc::aero::inflow::glauert_inflow;
-use hhc::aero::rotor::{run, RotorSim};
+use hhc::aero::isolated::run;
+use hhc::aero::rotor::RotorSim;
 use hhc::aero::section::prandtl_tip_loss;
 use hhc::aero::verify::{bemt_closed_form, bemt_rotor_toml, linear_table};
 use hhc::aero::wake::bemt::{hover, hover_tip_loss};

@@ -232,3 +232,61 @@ fn lag_mode_without_hinge_damping_decays_at_the_dampers_rate() {
         "lag frequency {nu_d} vs {nu_expected}"
     );
 }
+
+/// Step halving in forward flight: the c8513 strokes (theta0 15.5, theta1c 2.1, theta1s -1.2
+/// deg) on the coarse blade with the embedded aerodynamics (Peters-He, ONERA), settled 6
+/// revolutions at 4, 2 and 1 deg azimuth steps. The N/rev hub loads HHC acts on (fz, mx, my as
+/// cos/sin vectors of the last revolution), with the 1 deg run as the reference, must agree to
+/// 3 % at 2 deg (the full blade measured 0.9-1.4 %, docs/rotor.md), and the 4 deg error must be
+/// at least twice the 2 deg error: the march converges as the step is halved (with the 1 deg run
+/// as the reference the ratio is 3 for a first-order and 5 for a second-order march). Measured:
+/// 2 deg off by 1.64 / 1.37 / 1.54 % (fz / mx / my), 4 deg by 7.7 / 6.2 / 5.9 %, ratios 4.7 /
+/// 4.5 / 3.8: between first and second order (the structure is second order, the inflow and
+/// stall states held over a step first order).
+#[test]
+fn forward_flight_nrev_hub_loads_converge_as_the_step_is_halved() {
+    use hhc::rotor::history::{run_rotor, RunSpec};
+    use hhc::rotor::swashplate::SwashplateKinematics;
+    let mut m = RotorModel::load("uh60a").unwrap();
+    m.blade_structure.as_mut().unwrap().elements = 3;
+    let c = Condition::load("c8513").unwrap();
+    let kin = SwashplateKinematics::from_model(&m).unwrap();
+    let u0 = kin.servo_strokes([15.5, 2.1, -1.2].map(f64::to_radians));
+    let nrev = |dpsi_deg: f64| -> Vec<(f64, f64)> {
+        let spec = RunSpec {
+            u0_m: u0,
+            dpsi_deg,
+            settle_revs: 6,
+            revs: 1,
+            command: None,
+        };
+        let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
+        let rev = run.last_revolution();
+        [2, 3, 4]
+            .iter()
+            .map(|&k| {
+                let h = rev.hub_harmonics(k, m.blades);
+                let (_, a, b) = h.iter().find(|x| x.0 == m.blades).copied().unwrap();
+                (a, b)
+            })
+            .collect()
+    };
+    let (h4, h2, h1) = (nrev(4.0), nrev(2.0), nrev(1.0));
+    let dist =
+        |a: &[(f64, f64)], b: &[(f64, f64)], k: usize| (a[k].0 - b[k].0).hypot(a[k].1 - b[k].1);
+    for (k, name) in ["fz", "mx", "my"].iter().enumerate() {
+        let amp = h1[k].0.hypot(h1[k].1);
+        let (e2, e4) = (dist(&h2, &h1, k), dist(&h4, &h1, k));
+        eprintln!(
+            "{name} N/rev: 1 deg amplitude {amp:.1}; error at 2 deg {e2:.2} ({:.2} %), at 4 deg {e4:.2} ({:.2} %), ratio {:.2}",
+            100.0 * e2 / amp,
+            100.0 * e4 / amp,
+            e4 / e2
+        );
+        assert!(e2 < 0.03 * amp, "{name}: 2 deg off by {e2} of {amp}");
+        assert!(
+            e4 > 2.0 * e2,
+            "{name}: halving the step from 4 to 2 deg did not converge ({e4} -> {e2})"
+        );
+    }
+}

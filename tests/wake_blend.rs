@@ -68,7 +68,7 @@ fn single_state_blend_satisfies_peters_he_hover_relation() {
 }
 
 /// w = 1 with the default truncation (4 harmonics, highest power 4) is a lifting line on
-/// Peters-He inflow; `hhc aero rotor` (aero::rotor::run) runs 20 uniform blade elements on the
+/// Peters-He inflow; `hhc aero rotor` (aero::isolated::run) runs 20 uniform blade elements on the
 /// same inflow model and airfoil table at 5 deg steps. Same blade, same inflow model, same step,
 /// different spanwise discretization (8 lifting-line panels, cosine-blended spacing): C_T must
 /// agree within 1 % (measured 0.14 %; 0.02 % with 16 panels). The step must match: on a 4-bladed
@@ -92,7 +92,7 @@ fn full_blend_matches_blade_element_rotor_on_peters_he() {
         }
     };
     let (ct_ll, _) = run(&m, &opts, 8.0, 1.0);
-    let be = hhc::aero::rotor::run(&m, &by_name).unwrap();
+    let be = hhc::aero::isolated::run(&m, &by_name).unwrap();
     assert_eq!(m.aero.azimuth_step_deg, 5.0);
     let ratio = ct_ll / be.totals.ct;
     eprintln!(

@@ -23,6 +23,7 @@ pub mod airfoil;
 pub mod blade;
 pub mod c81;
 pub mod inflow;
+pub mod isolated;
 pub mod rotor;
 pub mod section;
 pub mod stall;

@@ -22,7 +22,7 @@ use super::blade::{
 };
 use super::inflow::{self, InflowInput, InflowKind, InflowParams, InflowState};
 use super::AeroError;
-use crate::model::rotor::{ElementSpacing, InflowModel, RotorModel};
+use crate::model::rotor::{ElementSpacing, RotorModel};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -106,7 +106,7 @@ pub struct RotorSim {
 fn inflow_kind(m: &RotorModel) -> Result<InflowKind, AeroError> {
     inflow::kind_of(&m.aero).ok_or_else(|| {
         AeroError::Input(format!(
-            "rotor model: aero.inflow = \"{}\" is run by `aero::rotor::run` through the free-vortex wake (aero::wake::coupled), not by RotorSim",
+            "rotor model: aero.inflow = \"{}\" is run by `aero::isolated::run` through the free-vortex wake (aero::wake::coupled), not by RotorSim",
             m.aero.inflow
         ))
     })
@@ -337,19 +337,14 @@ pub struct RotorRun {
     pub solidity: f64,
 }
 
-/// March to a periodic steady state (at least 3 revolutions, at most `aero.revolutions`).
-/// Not converging within `aero.revolutions` is a numerical error. With `aero.inflow =
-/// "free-wake"` the free-vortex wake supplies the inflow ([`super::wake::coupled::run`], with the
-/// evaluator of `[wake] velocity` on the compute backend of `HHC_BACKEND`, default auto).
-pub fn run(
+/// March the finite-state inflow rotor ([`RotorSim`]: uniform, Pitt-Peters or Peters-He) to a
+/// periodic steady state (at least 3 revolutions, at most `aero.revolutions`). Not converging
+/// within `aero.revolutions` is a numerical error. `aero.inflow = "free-wake"` is an input
+/// error here: [`super::isolated::run`] chooses the driver.
+pub fn run_finite_state(
     model: &RotorModel,
     resolve: &dyn Fn(&str) -> Result<AirfoilTable, AeroError>,
 ) -> Result<RotorRun, AeroError> {
-    if let InflowModel::FreeWake = model.aero.inflow {
-        let backend = crate::compute::Backend::from_env()?;
-        let eval = super::wake::coupled::evaluator_of(model, backend);
-        return super::wake::coupled::run(model, resolve, eval);
-    }
     let mut sim = RotorSim::new(model, resolve)?;
     let mut history = Vec::new();
     let mut last: Option<RotorTotals> = None;

@@ -154,7 +154,7 @@ fn bemt_case() -> anyhow::Result<Vec<Check>> {
     let theta = 8.0f64;
     let model: crate::model::rotor::RotorModel =
         crate::model::parse_toml(&bemt_rotor_toml(theta, "uniform"), "bemt_linear_hover")?;
-    let run = super::rotor::run(&model, &|_| Ok(linear_table())).map_err(|e| e.into_anyhow())?;
+    let run = super::isolated::run(&model, &|_| Ok(linear_table())).map_err(|e| e.into_anyhow())?;
     let sigma = 4.0 * model.section[0].chord_m / (std::f64::consts::PI * 5.0);
     let reference = bemt_closed_form(sigma, 2.0 * std::f64::consts::PI, theta.to_radians());
     Ok(vec![

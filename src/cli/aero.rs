@@ -181,7 +181,7 @@ fn rotor(a: RotorArgs) -> anyhow::Result<i32> {
         .validate()
         .map_err(|e| bad_input(format!("{label}: {}", e.0)))?;
     let dir = a.model.parent().unwrap_or(std::path::Path::new("."));
-    let run = hhc::aero::rotor::run(&model, &|n: &str| hhc::aero::airfoil::resolve_in(dir, n))
+    let run = hhc::aero::isolated::run(&model, &|n: &str| hhc::aero::airfoil::resolve_in(dir, n))
         .map_err(ctx)
         .context("running the rotor")?;
     std::fs::create_dir_all(&a.out)

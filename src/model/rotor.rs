@@ -390,7 +390,7 @@ pub enum InflowModel {
     PittPeters,
     /// Peters-He with `harmonics` and `highest_power`.
     PetersHe,
-    /// The free-vortex wake of `[wake]` (run by `aero::rotor::run` and the wake commands).
+    /// The free-vortex wake of `[wake]` (run by `aero::isolated::run` and the wake commands).
     FreeWake,
 }
 
