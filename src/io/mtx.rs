@@ -73,6 +73,32 @@ pub fn read_mtx(path: &Path) -> Result<MtxMatrix, InputError> {
     read_mtx_from(BufReader::new(file), &label)
 }
 
+/// The reduced model of a folder written by `hhc cms reduce`: its `M.mtx` and `K.mtx` as dense
+/// matrices `(mass, stiffness)`, checked square and of the same size. The one reader of a
+/// super-element folder (the multibody TOML's `[[superelement]]` and the rotor file's
+/// `[fuselage]`); errors name the file.
+pub fn read_reduced_folder(dir: &Path) -> Result<(DMatrix<f64>, DMatrix<f64>), InputError> {
+    if !dir.is_dir() {
+        return Err(InputError(format!(
+            "{}: not a folder (expected M.mtx and K.mtx from `hhc cms reduce`)",
+            dir.display()
+        )));
+    }
+    let m = read_mtx(&dir.join("M.mtx"))?.to_dense();
+    let k = read_mtx(&dir.join("K.mtx"))?.to_dense();
+    if m.nrows() != m.ncols() || m.shape() != k.shape() {
+        return Err(InputError(format!(
+            "{}: M.mtx is {} x {} and K.mtx is {} x {} (both must be the same square size)",
+            dir.display(),
+            m.nrows(),
+            m.ncols(),
+            k.nrows(),
+            k.ncols()
+        )));
+    }
+    Ok((m, k))
+}
+
 /// Read Matrix Market text from any buffered reader; `label` names the source in messages.
 pub fn read_mtx_from<R: BufRead>(reader: R, label: &str) -> Result<MtxMatrix, InputError> {
     let err = |line: usize, msg: String| InputError(format!("{label}: line {line}: {msg}"));

@@ -402,12 +402,8 @@ impl ModelFile {
                 ties.push((id, [x[0], x[1], x[2]]));
             }
             let dir = base.join(&se.dir);
-            let read = |f: &str| {
-                crate::io::mtx::read_mtx(&dir.join(f))
-                    .map(|m| m.to_dense())
-                    .map_err(|e| err(format!("{what}: {}", e.0)))
-            };
-            let (m, k) = (read("M.mtx")?, read("K.mtx")?);
+            let (m, k) = crate::io::mtx::read_reduced_folder(&dir)
+                .map_err(|e| err(format!("{what}: dir: {}", e.0)))?;
             let e = super::super::superelement::SuperElement::from_matrices(
                 m,
                 k,
