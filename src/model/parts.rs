@@ -228,6 +228,111 @@ impl Default for Shaft {
     }
 }
 
+/// The fuselage under the rotor (`[fuselage]`): a reduced linear model of the airframe (a
+/// modal super-element, DYMORE's "modal super element", as written by `hhc cms reduce`) on
+/// which the shaft and the whole non-rotating control system stand. Absent: all of them are
+/// on the ground.
+///
+/// The reduction's first `6 * boundary_nodes` coordinates are its boundary nodes' `u_x, u_y,
+/// u_z, theta_x, theta_y, theta_z` (m, rad; node by node, frame H axes: x aft, y starboard, z
+/// up the shaft), the rest modal coordinates (the multibody `[[superelement]]` convention,
+/// `docs/multibody.md`). Boundary node `rotor_node` carries the rotor: the shaft drive joint,
+/// the servo actuators' bases and the stationary scissors are all attached to it (assumed: they
+/// sit on one rigid transmission deck at that node); the other boundary nodes are free.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Fuselage {
+    /// Folder with `M.mtx` and `K.mtx` (`hhc cms reduce --out`); a relative path is taken from
+    /// the rotor file's folder ([`super::rotor::RotorModel::resolve_paths`]).
+    pub dir: String,
+    /// Number of boundary nodes of the reduction (its first `6 x boundary_nodes` coordinates),
+    /// default 1.
+    #[serde(default = "one")]
+    pub boundary_nodes: usize,
+    /// Which boundary node (1-based, in the reduction's boundary order) carries the rotor,
+    /// default 1.
+    #[serde(default = "one")]
+    pub rotor_node: usize,
+    /// Position of that node, the shaft base, in frame H (m): where the reduced model's node
+    /// sits relative to the hub centre (required; e.g. the transmission deck below the servos).
+    pub shaft_base_m: [f64; 3],
+    /// Modal damping ratio of the clamped-interface modes: one value for all or one per mode
+    /// (default: undamped).
+    #[serde(default)]
+    pub damping_ratio: Vec<f64>,
+}
+
+fn one() -> usize {
+    1
+}
+
+impl Fuselage {
+    /// Check the keys (not the folder: [`Fuselage::read`]).
+    pub fn validate(&self) -> Result<(), InputError> {
+        if self.dir.is_empty() {
+            return bad("fuselage.dir", "must name the reduced-model folder".into());
+        }
+        if self.boundary_nodes == 0 {
+            return bad("fuselage.boundary_nodes", "must be at least 1".into());
+        }
+        if !(1..=self.boundary_nodes).contains(&self.rotor_node) {
+            return bad(
+                "fuselage.rotor_node",
+                format!(
+                    "{} is out of range: the reduction has {} boundary node(s) (fuselage.boundary_nodes), numbered from 1",
+                    self.rotor_node, self.boundary_nodes
+                ),
+            );
+        }
+        if self.shaft_base_m.iter().any(|v| !v.is_finite()) {
+            return bad(
+                "fuselage.shaft_base_m",
+                format!("{:?} must be finite", self.shaft_base_m),
+            );
+        }
+        if let Some(z) = self
+            .damping_ratio
+            .iter()
+            .find(|z| !(z.is_finite() && **z >= 0.0))
+        {
+            return bad(
+                "fuselage.damping_ratio",
+                format!("{z} must be finite and >= 0"),
+            );
+        }
+        Ok(())
+    }
+
+    /// Read the reduced model `(M, K)` of [`Fuselage::dir`] and check it against the keys:
+    /// `6 x boundary_nodes` boundary coordinates fit, and `damping_ratio` has 1 value or one per
+    /// modal coordinate. Errors name the key.
+    pub fn read(&self) -> Result<(nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>), InputError> {
+        self.validate()?;
+        let (m, k) = crate::io::mtx::read_reduced_folder(std::path::Path::new(&self.dir))
+            .map_err(|e| InputError(format!("rotor model: fuselage.dir: {}", e.0)))?;
+        let n = m.nrows();
+        let nb = 6 * self.boundary_nodes;
+        if nb > n {
+            return bad(
+                "fuselage.boundary_nodes",
+                format!(
+                    "{} boundary nodes need {nb} coordinates; the reduced model in {} has {n}",
+                    self.boundary_nodes, self.dir
+                ),
+            );
+        }
+        let nm = n - nb;
+        let nz = self.damping_ratio.len();
+        if nz > 1 && nz != nm {
+            return bad(
+                "fuselage.damping_ratio",
+                format!("{nz} values given for {nm} modal coordinates (give 1 or {nm})"),
+            );
+        }
+        Ok((m, k))
+    }
+}
+
 /// All structural parts, validated together against the rotor geometry.
 #[derive(Debug, Clone, Copy)]
 pub struct Parts<'a> {
@@ -245,6 +350,8 @@ pub struct Parts<'a> {
     pub servos: &'a Servos,
     /// Shaft.
     pub shaft: &'a Shaft,
+    /// Fuselage under the shaft (optional).
+    pub fuselage: Option<&'a Fuselage>,
 }
 
 fn bad<T>(field: &str, msg: String) -> Result<T, InputError> {
@@ -409,6 +516,9 @@ impl Parts<'_> {
         for (k, v) in sh.hub_inertia_kg_m2.iter().enumerate() {
             positive(&format!("shaft.hub_inertia_kg_m2[{k}]"), *v)?;
         }
+        if let Some(f) = self.fuselage {
+            f.validate()?;
+        }
         Ok(())
     }
 
@@ -440,6 +550,7 @@ impl super::rotor::RotorModel {
             swashplate: &self.swashplate,
             servos: &self.servos,
             shaft: &self.shaft,
+            fuselage: self.fuselage.as_ref(),
         })
     }
 
@@ -453,15 +564,34 @@ impl super::rotor::RotorModel {
         })
     }
 
-    /// The embedded default `"uh60a"` or a rotor file at `name`, parsed and validated.
+    /// Paths of the file taken relative to its folder `dir`: the fuselage's reduced-model
+    /// folder (`fuselage.dir`), when relative, becomes `dir/fuselage.dir`.
+    pub fn resolve_paths(&mut self, dir: &std::path::Path) {
+        if let Some(f) = &mut self.fuselage {
+            let p = std::path::Path::new(&f.dir);
+            if p.is_relative() && !dir.as_os_str().is_empty() {
+                f.dir = dir.join(p).display().to_string();
+            }
+        }
+    }
+
+    /// The embedded default `"uh60a"` or a rotor file at `name`, parsed and validated (a
+    /// `[fuselage]` folder is read relative to the file and checked).
     pub fn load(name: &str) -> Result<Self, InputError> {
         let m: Self = if name.eq_ignore_ascii_case("uh60a") {
             super::parse_toml(UH60A_TOML, "built-in rotor uh60a (data/uh60a.toml)")?
         } else {
-            super::read_toml(std::path::Path::new(name))?
+            let path = std::path::Path::new(name);
+            let mut m: Self = super::read_toml(path)?;
+            m.resolve_paths(path.parent().unwrap_or(std::path::Path::new("")));
+            m
         };
         m.validate()
             .map_err(|e| InputError(format!("{name}: {}", e.0)))?;
+        if let Some(f) = &m.fuselage {
+            f.read()
+                .map_err(|e| InputError(format!("{name}: {}", e.0)))?;
+        }
         Ok(m)
     }
 }

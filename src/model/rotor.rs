@@ -76,6 +76,10 @@ pub struct RotorModel {
     /// Shaft and hub (`[shaft]`).
     #[serde(default)]
     pub shaft: super::parts::Shaft,
+    /// Fuselage super-element under the shaft (`[fuselage]`); absent: the shaft and the
+    /// non-rotating controls are on the ground.
+    #[serde(default)]
+    pub fuselage: Option<super::parts::Fuselage>,
 }
 
 /// One spanwise station.

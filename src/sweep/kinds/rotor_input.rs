@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 
 /// The case's rotor model, validated, with its structural parts.
 pub fn rotor_model(case: &CaseInput) -> Result<RotorModel, InputError> {
-    let m: RotorModel = case.model_as()?;
+    let mut m: RotorModel = case.model_as()?;
+    m.resolve_paths(case.base_dir);
     m.validate()
         .map_err(|e| InputError(format!("{}: model: {}", case.label, e.0)))?;
     m.structural_parts(case.label)?;
