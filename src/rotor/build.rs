@@ -5,8 +5,9 @@
 //! [`crate::model::parts`]) in frame H (x aft, y starboard, z up the shaft; blade k at azimuth
 //! `psi + 2 pi (k-1)/N`):
 //!
-//! - **Shaft**: the hub node, driven about z by a revolute joint to the ground with the
-//!   prescribed angle `Omega t`; its reaction is the hub load ([`RotorStructure::hub_loads`]).
+//! - **Shaft**: the hub node, driven about z by a revolute joint to the ground (or to the
+//!   fuselage's shaft base, below) with the prescribed angle `Omega t`; its reaction is the hub
+//!   load ([`RotorStructure::hub_loads`]).
 //! - **Per blade**: hub -> flap revolute (axis tangential) -> lag revolute (axis along the
 //!   shaft) -> feathering revolute (axis along the blade, optional torsional spring) -> the
 //!   elastic blade, a geometrically exact beam from the lag hinge to the tip with the sectional
@@ -28,6 +29,8 @@
 //!   universal joint to the ground, a prismatic joint with prescribed stroke and a spherical
 //!   joint at the plate. The strokes are the only control inputs
 //!   ([`RotorStructure::set_servo_strokes`]).
+//! - **Fuselage** (optional, [`super::fuselage`]): a super-element whose shaft-base node carries
+//!   the drive joint, the servos' bases and the stationary scissors' arm instead of the ground.
 //!
 //! The reference configuration has zero strokes, zero pitch, flap and lag; the pitch-link and
 //! damper springs are unstretched there. The kinematics of servo strokes to blade pitch are in
@@ -116,8 +119,10 @@ pub struct RotorStructure {
     /// Servo -> pitch kinematics of this geometry.
     pub kinematics: SwashplateKinematics,
     /// Nodes that do not turn with the shaft (non-rotating plate, stationary scissors, servo
-    /// legs).
+    /// legs, the fuselage's tie nodes).
     pub nonrotating_nodes: Vec<NodeId>,
+    /// The fuselage super-element under the shaft, if the model has one.
+    pub fuselage: Option<super::fuselage::FuselageHandles>,
 }
 
 /// One blade in the rotating frame, its pitch link ending on the hub (modal analysis, fan plot).
@@ -274,8 +279,14 @@ fn twist_fn(m: &RotorModel) -> impl Fn(f64) -> f64 + 'static {
     }
 }
 
-/// Add the hub node with its body and the drive joint at `omega` (rad/s); returns (hub, drive).
-fn add_shaft(sys: &mut System, p: &Parts, omega: f64) -> Result<(NodeId, usize), RotorError> {
+/// Add the hub node with its body and the drive joint at `omega` (rad/s) from `base` (None:
+/// the ground); returns (hub, drive).
+fn add_shaft(
+    sys: &mut System,
+    p: &Parts,
+    omega: f64,
+    base: Option<NodeId>,
+) -> Result<(NodeId, usize), RotorError> {
     let hub = sys.add_node(Vector3::zeros(), Matrix3::identity());
     let i = p.shaft.hub_inertia_kg_m2;
     sys.add_body(RigidBody {
@@ -294,7 +305,7 @@ fn add_shaft(sys: &mut System, p: &Parts, omega: f64) -> Result<(NodeId, usize),
                 rate: omega,
             }),
         },
-        None,
+        base,
         hub,
         Vector3::zeros(),
         Matrix3::identity(),
@@ -433,7 +444,12 @@ impl RotorStructure {
         let g = geometry(m, &p);
         let kinematics = SwashplateKinematics::from_model(m)?;
         let mut sys = System::new();
-        let (hub, drive_joint) = add_shaft(&mut sys, &p, m.omega_rad_s)?;
+        let fuselage = p
+            .fuselage
+            .map(|f| super::fuselage::add_fuselage(&mut sys, f))
+            .transpose()?;
+        let deck = fuselage.as_ref().map(|f| f.base_node); // None: the ground
+        let (hub, drive_joint) = add_shaft(&mut sys, &p, m.omega_rad_s, deck)?;
         let zc = Vector3::new(0.0, 0.0, -g.link_length);
         let id = Matrix3::identity();
         let rs = sys.add_node(zc, id);
@@ -477,7 +493,7 @@ impl RotorStructure {
         let tang = axes(Vector3::x(), Vector3::y());
         let arm = sys.add_node(top, id);
         let link = sys.add_node(elbow, id);
-        let j = Joint::new(&sys, revolute(0.0), None, arm, top, tang)?;
+        let j = Joint::new(&sys, revolute(0.0), deck, arm, top, tang)?;
         sys.add_joint(j)?;
         let j = Joint::new(&sys, revolute(0.0), Some(arm), link, elbow, tang)?;
         sys.add_joint(j)?;
@@ -492,7 +508,7 @@ impl RotorStructure {
             let base = top - Vector3::z() * p.servos.length_m;
             let nb = sys.add_node(base, id);
             let np = sys.add_node(top, id);
-            let j = Joint::new(&sys, JointKind::Universal, None, nb, base, id)?;
+            let j = Joint::new(&sys, JointKind::Universal, deck, nb, base, id)?;
             sys.add_joint(j)?;
             let j = Joint::new(
                 &sys,
@@ -509,6 +525,7 @@ impl RotorStructure {
             sys.add_joint(j)?;
             nonrotating_nodes.extend([nb, np]);
         }
+        nonrotating_nodes.extend(fuselage.iter().flat_map(|f| f.tie_nodes.clone()));
         Ok(Self {
             system: sys,
             blades,
@@ -520,6 +537,7 @@ impl RotorStructure {
             omega_rad_s: m.omega_rad_s,
             kinematics,
             nonrotating_nodes,
+            fuselage,
         })
     }
 
@@ -552,9 +570,15 @@ impl RotorStructure {
     }
 
     /// Force and moment the rotor applies to the shaft at the hub centre, frame H:
-    /// `[fx, fy, fz (N), mx, my, mz (N m)]`: minus the drive joint's reaction on the hub.
+    /// `[fx, fy, fz (N), mx, my, mz (N m)]`: minus the drive joint's reaction on the hub. On a
+    /// fuselage the drive joint is relative to the shaft base and its reaction is turned into
+    /// the base's axes (frame H moving with the airframe).
     pub fn hub_loads(&self) -> [f64; 6] {
         let (f, mo) = self.system.joint_reaction(self.drive_joint);
+        let (f, mo) = match &self.fuselage {
+            Some(fu) => fu.to_base_axes(&self.system, f, mo),
+            None => (f, mo),
+        };
         [-f.x, -f.y, -f.z, -mo.x, -mo.y, -mo.z]
     }
 
@@ -664,7 +688,8 @@ impl RotorStructure {
     /// Steady-spin statics only (no integrator): the quasi-static configuration at the current
     /// time and strokes. The rotating parts are first turned rigidly to the drive angle at the
     /// current time (Newton's starting point), and the dampers, whose rate is zero in a steady
-    /// spin, are left out of the solve. Returns the Newton iterations.
+    /// spin, are left out of the solve. A fuselage is held at its reference meanwhile
+    /// ([`super::fuselage`]: the held base is unloaded in vacuo). Returns the Newton iterations.
     pub fn solve_steady(&mut self) -> Result<usize, RotorError> {
         self.turn_to_drive_angle();
         let spin = Vector3::z() * self.omega_rad_s;
@@ -680,19 +705,21 @@ impl RotorStructure {
                 _ => None,
             })
             .collect();
-        let res = solve_static(
-            &mut self.system,
-            &StaticOptions {
-                spin: (self.omega_rad_s > 0.0).then_some(spin),
-                ..Default::default()
-            },
-        );
+        let opts = StaticOptions {
+            spin: (self.omega_rad_s > 0.0).then_some(spin),
+            ..Default::default()
+        };
+        let solve = |sys: &mut System| solve_static(sys, &opts).map_err(RotorError::from);
+        let res = match &mut self.fuselage {
+            Some(f) => f.held(&mut self.system, solve),
+            None => solve(&mut self.system),
+        };
         for (i, law) in laws {
             if let Force::SpringDamper { damper, .. } = &mut self.system.forces[i] {
                 *damper = law;
             }
         }
-        Ok(res?)
+        res
     }
 
     /// Turn every rotating node rigidly about the shaft so that the hub sits at the drive angle
@@ -734,7 +761,7 @@ impl IsolatedBlade {
         let p = parts_of(m)?;
         let g = geometry(m, &p);
         let mut sys = System::new();
-        let (hub, _) = add_shaft(&mut sys, &p, omega_rad_s)?;
+        let (hub, _) = add_shaft(&mut sys, &p, omega_rad_s, None)?;
         let blade = add_blade(&mut sys, m, &p, &g, hub, 0.0, hub)?;
         Ok(Self {
             system: sys,

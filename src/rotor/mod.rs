@@ -5,6 +5,8 @@
 //! - [`build`]: the rotor structure from its parts ([`build::RotorStructure`]: blades, hinges,
 //!   lag dampers, pitch links, swashplate, scissors, servos, shaft) and the isolated blade of the
 //!   fan plot ([`build::IsolatedBlade`]).
+//! - [`fuselage`]: the shaft and the non-rotating controls on a fuselage super-element
+//!   (`[fuselage]`), its held start.
 //! - [`swashplate`]: servo strokes <-> blade pitch controls ([`swashplate::SwashplateKinematics`]).
 //! - [`fan`]: modes over rotor speed with branch labels (`hhc rotor fan`).
 //! - [`aeroelastic`]: the coupled step (structure, section loads, stall, inflow) and its order.
@@ -16,6 +18,7 @@
 pub mod aeroelastic;
 pub mod build;
 pub mod fan;
+pub mod fuselage;
 pub mod harmonics;
 pub mod history;
 pub mod run;
