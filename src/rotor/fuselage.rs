@@ -16,7 +16,7 @@
 //!
 //! # The start
 //! Steady-spin statics spins every node, which the non-rotating super-element does not
-//! ([`crate::structure::statics`] refuses it). [`FuselageHandles::held`] therefore solves the
+//! ([`crate::structure::statics`] refuses it). `FuselageHandles::held` therefore solves the
 //! steady spin with the fuselage **held at its reference**: the super-element is taken out, its
 //! tied nodes are put back at their reference and clamped to the ground, the statics solved,
 //! the clamps removed and the super-element (modal coordinates zero) put back; the march then
@@ -52,7 +52,7 @@ pub struct FuselageHandles {
     /// Index of the super-element in [`System::superelements`].
     pub superelement: usize,
     /// Load `[fx, fy, fz (N), mx, my, mz (N m)]` (global, moment about the shaft base) that
-    /// the clamps held the fuselage with in the last steady solve ([`Self::held`]): the load
+    /// the clamps held the fuselage with in the last steady solve (`held`): the load
     /// the released fuselage starts out of balance with (zero for a symmetric rotor).
     pub start_base_load: [f64; 6],
 }
