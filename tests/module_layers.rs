@@ -1,4 +1,5 @@
-//! The library's top-level modules form a layered, acyclic graph (docs/architecture.md, "Layers").
+//! The library's top-level modules form a layered, acyclic graph (docs/architecture.md, "Layers"),
+//! and so do the modules one level below them (with the listed exceptions).
 //!
 //! The test reads every `src/**/*.rs` of the library (not `src/main.rs` or `src/cli/`, which belong
 //! to the binary), collects the top-level module each file names through `crate::X` (including
@@ -97,8 +98,55 @@ fn is_ident_char(c: char) -> bool {
     c.is_ascii_alphanumeric() || c == '_'
 }
 
-/// Top-level modules named by `crate::` paths and by `super::` chains reaching the crate root.
-fn imports(code: &str, module: &[String]) -> BTreeSet<String> {
+/// Expand the use tree (or plain path) at the start of `s`: `a::b::{c, d::{e, f}}` gives
+/// `[a, b, c]`, `[a, b, d, e]`, `[a, b, d, f]`. Returns the paths and the bytes consumed.
+fn use_tree(s: &str) -> (Vec<Vec<String>>, usize) {
+    let mut prefix = Vec::new();
+    let mut i = 0;
+    loop {
+        let rest = &s[i..];
+        let trimmed = rest.trim_start();
+        i += rest.len() - trimmed.len();
+        if let Some(group) = trimmed.strip_prefix('{') {
+            i += 1;
+            let mut out = Vec::new();
+            let mut j = 0;
+            loop {
+                let g = &group[j..];
+                let t = g.trim_start();
+                j += g.len() - t.len();
+                if t.starts_with('}') || t.is_empty() {
+                    j += 1;
+                    break;
+                }
+                if let Some(t2) = t.strip_prefix(',') {
+                    j += t.len() - t2.len();
+                    continue;
+                }
+                let (paths, used) = use_tree(t);
+                j += used.max(1);
+                for p in paths {
+                    out.push(prefix.iter().cloned().chain(p).collect());
+                }
+            }
+            return (out, i + j);
+        }
+        let id = ident_at(trimmed);
+        if id.is_empty() {
+            return (vec![prefix], i);
+        }
+        prefix.push(id.to_string());
+        i += id.len();
+        match s[i..].strip_prefix("::") {
+            Some(_) => i += 2,
+            None => return (vec![prefix], i),
+        }
+    }
+}
+
+/// Absolute module paths named by `crate::` paths and `super::` chains (use trees expanded),
+/// `super::` resolved from the innermost module (inline `mod name { ... }` blocks included).
+fn full_paths(code: &str, module: &[String]) -> BTreeSet<Vec<String>> {
     let mut found = BTreeSet::new();
     let bytes = code.as_bytes();
     // Inline modules open at this point: (name, brace depth inside them).
@@ -125,53 +173,45 @@ fn imports(code: &str, module: &[String]) -> BTreeSet<String> {
                 inline.push((name.to_string(), depth + 1));
             }
         }
-        if !preceded_by_ident && rest.starts_with("crate::") {
-            let after = &rest["crate::".len()..];
-            if let Some(group) = after.strip_prefix('{') {
-                // Grouped import: the first segment of each item at brace depth 1.
-                let mut depth = 1;
-                let mut expect_item = true;
-                for (k, c) in group.char_indices() {
-                    match c {
-                        '{' => depth += 1,
-                        '}' => {
-                            depth -= 1;
-                            if depth == 0 {
-                                break;
-                            }
-                        }
-                        ',' if depth == 1 => expect_item = true,
-                        c if c.is_whitespace() => {}
-                        _ if depth == 1 && expect_item => {
-                            found.insert(ident_at(&group[k..]).to_string());
-                            expect_item = false;
-                        }
-                        _ => {}
-                    }
-                }
-            } else {
-                found.insert(ident_at(after).to_string());
-            }
-            i += "crate::".len();
-            continue;
-        }
-        if !preceded_by_ident && rest.starts_with("super::") {
-            let mut level = module.len() + inline.len();
+        let (base, tail) = if !preceded_by_ident && rest.starts_with("crate::") {
+            (Vec::new(), &rest["crate::".len()..])
+        } else if !preceded_by_ident && rest.starts_with("super::") {
+            let here: Vec<String> = module
+                .iter()
+                .cloned()
+                .chain(inline.iter().map(|(n, _)| n.clone()))
+                .collect();
+            let mut level = here.len();
             let mut tail = rest;
             while let Some(t) = tail.strip_prefix("super::") {
                 level = level.saturating_sub(1);
                 tail = t;
             }
-            if level == 0 {
-                found.insert(ident_at(tail).to_string());
-            }
-            i += rest.len() - tail.len();
+            (here[..level].to_vec(), tail)
+        } else {
+            i += rest.chars().next().map_or(1, char::len_utf8);
             continue;
+        };
+        let (paths, used) = use_tree(tail);
+        for p in paths {
+            let full: Vec<String> = base.iter().cloned().chain(p).collect();
+            if !full.is_empty() {
+                found.insert(full);
+            }
         }
-        i += rest.chars().next().map_or(1, char::len_utf8);
+        // step over the prefix only: a group's braces still count for the inline-module depth
+        i += rest.len() - tail.len() + used.min(tail.find('{').unwrap_or(used));
     }
-    found.retain(|m| !m.is_empty() && m != "self" && m != "super");
     found
+}
+
+/// Top-level modules named by `crate::` paths and by `super::` chains, other than the file's own.
+fn imports(code: &str, module: &[String]) -> BTreeSet<String> {
+    full_paths(code, module)
+        .into_iter()
+        .map(|p| p[0].clone())
+        .filter(|m| m != "self" && m != "super" && Some(m) != module.first())
+        .collect()
 }
 
 /// Graph of top-level modules: importer -> (imported -> files that import it).
@@ -194,6 +234,50 @@ fn graph() -> BTreeMap<String, BTreeMap<String, BTreeSet<String>>> {
                 g.entry(top.clone())
                     .or_default()
                     .entry(m)
+                    .or_default()
+                    .insert(rel.display().to_string());
+            }
+        }
+    }
+    g
+}
+
+/// Graph of the second-level modules inside each top-level module (`aero::rotor`,
+/// `aero::wake`, ...): importer -> (imported -> files), named `top::child`. A file's child is the
+/// second segment of its module path; the parent's own `mod.rs` (its re-exports and shared
+/// types) is not a node.
+fn child_graph() -> BTreeMap<String, BTreeMap<String, BTreeSet<String>>> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rs_files(&src, &mut files);
+    let modules: Vec<(PathBuf, Vec<String>)> = files
+        .iter()
+        .map(|f| {
+            let rel = f.strip_prefix(&src).expect("below src").to_path_buf();
+            let m = module_path(&rel);
+            (rel, m)
+        })
+        .collect();
+    let children: BTreeSet<(String, String)> = modules
+        .iter()
+        .filter(|(_, m)| m.len() >= 2)
+        .map(|(_, m)| (m[0].clone(), m[1].clone()))
+        .collect();
+    let mut g: BTreeMap<String, BTreeMap<String, BTreeSet<String>>> = BTreeMap::new();
+    for ((rel, module), f) in modules.iter().zip(&files) {
+        if module.len() < 2 || module[0] == "main" || module[0] == "cli" {
+            continue;
+        }
+        let text = fs::read_to_string(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        for p in full_paths(&code_of(&text), module) {
+            if p.len() >= 2
+                && p[0] == module[0]
+                && p[1] != module[1]
+                && children.contains(&(p[0].clone(), p[1].clone()))
+            {
+                g.entry(format!("{}::{}", module[0], module[1]))
+                    .or_default()
+                    .entry(format!("{}::{}", p[0], p[1]))
                     .or_default()
                     .insert(rel.display().to_string());
             }
@@ -291,6 +375,63 @@ fn no_cycles_between_top_level_modules() {
     );
 }
 
+/// Cycles between second-level modules that are known and not yet broken, each with its reason.
+/// The test fails on any other cycle, and on a listed one that no longer exists (so that the list
+/// stays true).
+const KNOWN_CHILD_CYCLES: &[(&str, &str)] = &[
+    (
+        "aero::airfoil -> aero::c81 -> aero::airfoil",
+        "the table type and its file reader: c81 parses into airfoil::AirfoilTable, and airfoil's \
+         name resolver (by_name, resolve_in) reads C81 files",
+    ),
+    (
+        "model::parts -> model::rotor -> model::parts",
+        "RotorModel's fields are the parts' types, while its loading and parts accessors \
+         (RotorModel::load, parts, resolve_paths) are written in parts.rs",
+    ),
+];
+
+/// No cycles between the modules one level down either (inside `aero`, `structure`, `hhc`, ...),
+/// apart from [`KNOWN_CHILD_CYCLES`]. Broken so far: `aero::rotor` ran the free wake whose
+/// coupling takes `aero::rotor`'s result types (the driver choice now lives above both, in
+/// `aero::isolated`); `structure::assembly` and the elements (the element outputs moved to
+/// `structure::contrib`, the sparse matrices to `structure::sparse`); `rotor::build` and
+/// `rotor::swashplate` (`rotor::error`); `sweep::spec` and `sweep::cases` (the raw `[[axis]]`
+/// went to `cases`).
+#[test]
+fn no_cycles_between_second_level_modules() {
+    let g = child_graph();
+    assert!(
+        g.get("aero::wake")
+            .is_some_and(|t| t.contains_key("aero::rotor")),
+        "the graph sees aero::wake::coupled's import of aero::rotor"
+    );
+    let cycles = find_cycles(&g);
+    let known: BTreeSet<&str> = KNOWN_CHILD_CYCLES.iter().map(|(c, _)| *c).collect();
+    let mut msg = String::new();
+    let mut seen = BTreeSet::new();
+    for c in &cycles {
+        let name = c.join(" -> ");
+        if known.contains(name.as_str()) {
+            seen.insert(name);
+            continue;
+        }
+        msg.push_str(&format!("cycle: {name}\n"));
+        for w in c.windows(2) {
+            msg.push_str(&format!("    {}\n", describe(&g, &w[0], &w[1])));
+        }
+    }
+    assert!(
+        msg.is_empty(),
+        "dependency cycles between second-level modules:\n{msg}"
+    );
+    let gone: Vec<&&str> = known.iter().filter(|k| !seen.contains(**k)).collect();
+    assert!(
+        gone.is_empty(),
+        "listed in KNOWN_CHILD_CYCLES but no longer a cycle (remove them): {gone:?}"
+    );
+}
+
 #[test]
 fn imports_point_down_the_layers() {
     let g = graph();
@@ -339,4 +480,17 @@ fn parser_sees_paths_and_skips_comments() {
         .map(|s| s.to_string())
         .collect();
     assert_eq!(got, want);
+    let paths = full_paths(&code, &module);
+    for p in [
+        "model::a",
+        "model::b",
+        "io::write_atomic",
+        "aero::study",
+        "aero::rotor::X",
+        "sweep::Y",
+        "verify::Case",
+    ] {
+        let v: Vec<String> = p.split("::").map(String::from).collect();
+        assert!(paths.contains(&v), "{p} not in {paths:?}");
+    }
 }

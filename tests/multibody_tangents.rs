@@ -100,7 +100,7 @@ fn joint_jacobians_and_hessians_match_finite_differences() {
                     );
                 }
                 // d(B^T lambda)/dq
-                let gen = |cc: &hhc::structure::assembly::ConstraintOut| {
+                let gen = |cc: &hhc::structure::contrib::ConstraintOut| {
                     let mut g = DVector::zeros(12);
                     for &(i, d, v) in &cc.jac {
                         g[d] += v * lam[i - 12];

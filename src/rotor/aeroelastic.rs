@@ -30,7 +30,8 @@
 //! deformation); the aerodynamic section frame is `[chord to the trailing edge, span, normal]`,
 //! so `x_s = -e_2`, `y_s = e_1`, `z_s = e_3`.
 
-use super::build::{BladeHandles, RotorError, RotorStructure};
+use super::build::{BladeHandles, RotorStructure};
+use super::error::RotorError;
 use crate::aero::blade::{
     self as be, SectionInput, SectionModel, SectionMotion, SectionOutput, SectionParams,
     SectionState, SpanAirfoils, TipLoss,

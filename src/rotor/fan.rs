@@ -11,7 +11,8 @@
 //! rotor whose swashplate does not move (the multiblade cyclic and collective pitch modes that
 //! drive the swashplate would see the swashplate's and servos' flexibility, rigid here).
 
-use super::build::{IsolatedBlade, RotorError};
+use super::build::IsolatedBlade;
+use super::error::RotorError;
 use crate::io::write_atomic;
 use crate::model::rotor::RotorModel;
 use crate::structure::modal::{track_branches, Mode, ModeKind};

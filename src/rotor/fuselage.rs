@@ -34,7 +34,7 @@
 //! into the shaft base's frame (frame H moving with the airframe) by
 //! [`super::build::RotorStructure::hub_loads`]: the loads on the hub in the shaft axes.
 
-use super::build::RotorError;
+use super::error::RotorError;
 use crate::error::InputError;
 use crate::model::parts::Fuselage;
 use crate::structure::superelement::SuperElement;

@@ -5,6 +5,8 @@
 //! - [`build`]: the rotor structure from its parts ([`build::RotorStructure`]: blades, hinges,
 //!   lag dampers, pitch links, swashplate, scissors, servos, shaft) and the isolated blade of the
 //!   fan plot ([`build::IsolatedBlade`]).
+//! - [`start`]: the steady-spin start of a march (quasi-static configuration and velocities).
+//! - [`error`]: [`RotorError`], shared by the parts.
 //! - [`fuselage`]: the shaft and the non-rotating controls on a fuselage super-element
 //!   (`[fuselage]`), its held start.
 //! - [`swashplate`]: servo strokes <-> blade pitch controls ([`swashplate::SwashplateKinematics`]).
@@ -17,14 +19,17 @@
 
 pub mod aeroelastic;
 pub mod build;
+pub mod error;
 pub mod fan;
 pub mod fuselage;
 pub mod harmonics;
 pub mod history;
 pub mod run;
+pub mod start;
 pub mod study;
 pub mod swashplate;
 pub mod trim;
 
-pub use build::{BladeHandles, IsolatedBlade, RotorError, RotorStructure};
+pub use build::{BladeHandles, IsolatedBlade, RotorStructure};
+pub use error::RotorError;
 pub use swashplate::SwashplateKinematics;

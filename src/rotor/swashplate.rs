@@ -23,7 +23,7 @@
 //! squared, the link's compliance under load) are left out; the test on the multibody model
 //! measures them.
 
-use super::build::RotorError;
+use super::error::RotorError;
 use crate::error::InputError;
 use crate::model::rotor::RotorModel;
 use nalgebra::{Matrix3, Vector3};

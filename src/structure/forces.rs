@@ -14,7 +14,7 @@
 //!
 //! External loads are multiplied by [`super::System::load_factor`] (load stepping in statics).
 
-use super::assembly::ElemOut;
+use super::contrib::ElemOut;
 use super::rigid::{inertia, RigidBody};
 use super::rotation::skew;
 use super::{NodeId, StructureError, System, V6};

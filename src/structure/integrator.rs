@@ -29,9 +29,9 @@
 
 use super::assembly::{
     add_residual, constraint_outputs, element_outputs, element_outputs_with, full_residual,
-    Triplets,
 };
 use super::rotation;
+use super::sparse::Triplets;
 use super::superelement::superelement_outputs;
 use super::{StructureError, System, V6};
 use nalgebra::{DVector, UnitQuaternion, Vector3};
@@ -71,7 +71,7 @@ pub struct Integrator {
     beta: f64,
     /// Steps taken.
     pub steps: usize,
-    cache: std::cell::RefCell<super::assembly::LuCache>,
+    cache: std::cell::RefCell<super::sparse::LuCache>,
 }
 
 impl Integrator {

@@ -22,7 +22,7 @@
 //! and linear damper on the relative angle `alpha = atan2(b1.a2, b1.a1)` (no unwrapping beyond
 //! +-pi); its tangent keeps `k g g^T` (g = d alpha / d phi) and drops the torque times dg term.
 
-use super::assembly::{ConstraintOut, ElemOut};
+use super::contrib::{ConstraintOut, ElemOut};
 use super::forces::TimeFn;
 use super::rotation::skew;
 use super::{NodeId, StructureError, System};

@@ -35,6 +35,7 @@
 
 pub mod assembly;
 pub mod beam;
+pub mod contrib;
 pub mod forces;
 pub mod integrator;
 pub mod joints;
@@ -42,6 +43,7 @@ pub mod modal;
 pub mod model_toml;
 pub mod rigid;
 pub mod rotation;
+pub mod sparse;
 pub mod spin;
 pub mod statics;
 pub mod superelement;

@@ -12,8 +12,10 @@
 //! an unloaded mechanism at rest (a hinged blade at zero rotor speed) is in equilibrium, and its
 //! tangent is singular.
 
-use super::assembly::{constraint_outputs, element_outputs, full_residual, ElemOut, Triplets};
+use super::assembly::{constraint_outputs, element_outputs, full_residual};
+use super::contrib::ElemOut;
 use super::rotation::skew;
+use super::sparse::Triplets;
 use super::superelement::superelement_outputs;
 use super::{StructureError, System};
 use nalgebra::{DMatrix, Matrix3, Vector3};

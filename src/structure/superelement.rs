@@ -47,8 +47,8 @@
 //! M_mm`, so each interior mode of the clamped-boundary super-element has the damping ratio
 //! zeta_j; boundary rows and columns of C are zero.
 
-use super::assembly::Triplets;
 use super::rotation::{log_quat, tangent_inv};
+use super::sparse::Triplets;
 use super::{StructureError, System};
 use nalgebra::{DMatrix, DVector, SymmetricEigen, Vector3};
 

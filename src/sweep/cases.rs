@@ -11,7 +11,6 @@
 //!   stratum, in an order given by an independent random permutation per axis. The generator is
 //!   ChaCha8 seeded with `seed`, so a seed gives the same cases on every machine.
 
-use super::spec::RawAxis;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use toml::Value;
@@ -82,6 +81,29 @@ fn triple(v: &[Value], what: &str) -> Result<(f64, f64, usize, bool), String> {
     }
     let ints = v[0].is_integer() && v[1].is_integer();
     Ok((a, b, n as usize, ints))
+}
+
+/// One `[[axis]]` table as written.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawAxis {
+    /// Dotted path of the swept value.
+    pub path: String,
+    /// Explicit values.
+    #[serde(default)]
+    pub values: Option<Vec<Value>>,
+    /// `[first, last, n]`: n evenly spaced values.
+    #[serde(default)]
+    pub linspace: Option<Vec<Value>>,
+    /// `[first, last, n]`: n geometrically spaced values (first, last > 0).
+    #[serde(default)]
+    pub logspace: Option<Vec<Value>>,
+    /// Latin hypercube: `[low, high]`.
+    #[serde(default)]
+    pub range: Option<Vec<Value>>,
+    /// Latin hypercube: sample the range uniformly in log (low, high > 0).
+    #[serde(default)]
+    pub log: bool,
 }
 
 impl Axis {

@@ -4,7 +4,7 @@
 //! axis, override and option is checked here, and every case is checked by its study kind
 //! ([`super::Sweep::load`]) before anything runs.
 
-use super::cases::{Axis, Combine, Override};
+use super::cases::{Axis, Combine, Override, RawAxis};
 use crate::error::InputError;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -57,29 +57,6 @@ pub(super) struct RawSweep {
     /// Parameter axes.
     #[serde(default)]
     pub axis: Vec<Spanned<RawAxis>>,
-}
-
-/// One `[[axis]]` table as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawAxis {
-    /// Dotted path of the swept value.
-    pub path: String,
-    /// Explicit values.
-    #[serde(default)]
-    pub values: Option<Vec<Value>>,
-    /// `[first, last, n]`: n evenly spaced values.
-    #[serde(default)]
-    pub linspace: Option<Vec<Value>>,
-    /// `[first, last, n]`: n geometrically spaced values (first, last > 0).
-    #[serde(default)]
-    pub logspace: Option<Vec<Value>>,
-    /// Latin hypercube: `[low, high]`.
-    #[serde(default)]
-    pub range: Option<Vec<Value>>,
-    /// Latin hypercube: sample the range uniformly in log (low, high > 0).
-    #[serde(default)]
-    pub log: bool,
 }
 
 /// 1-based line of byte offset `at` in `text`.

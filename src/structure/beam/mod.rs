@@ -37,7 +37,7 @@ pub mod section;
 
 pub use section::{Interp, Section, SectionTable};
 
-use super::assembly::ElemOut;
+use super::contrib::ElemOut;
 use super::rigid::inertia;
 use super::rotation::{self, skew};
 use super::{Node, NodeId, StructureError, System, V6};
