@@ -45,7 +45,9 @@
 //! Peters-He finite-state inflow driven by the same loads (`peters_he_blend`).
 //!
 //! The blade-element rotor of `aero` uses this wake as its inflow (`aero.inflow = "free-wake"`,
-//! [`coupled`]).
+//! [`coupled`]). The elastic rotor of `rotor` drives the same wake with its deformed blades
+//! ([`rotor::FreeWake::start_driven`], [`rotor::FreeWake::step_driven`]: the caller supplies the
+//! lifting-line nodes and the bound circulation; one march for both drivers).
 //!
 //! Treecode: [`tree`] (barycentric Lagrange treecode with a bound on the core error);
 //! [`prescribed`] is the prescribed hover wake of its tests and benchmarks.

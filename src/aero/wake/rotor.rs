@@ -16,6 +16,7 @@ use crate::model::rotor::{
 };
 use nalgebra::Vector3;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Rotor loads of the last step (hub frame H).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -91,7 +92,29 @@ impl Span {
     }
 }
 
-/// Free-vortex wake of an isolated rotor with rigid blades.
+/// The blades of one externally driven wake step ([`FreeWake::step_driven`]).
+#[derive(Debug, Clone, Copy)]
+pub struct BladeDrive<'a> {
+    /// Lifting-line node positions (the wake's span nodes, where the trailers leave the blade)
+    /// at the end of the step, index `b * trailers + m` (m, frame H).
+    pub nodes: &'a [[f64; 3]],
+    /// Bound circulation per panel to shed, before roll-up and relaxation, index
+    /// `b * panels + k` (m^2/s).
+    pub gamma_m2_s: &'a [f64],
+    /// Rotor thrust along the shaft (N), for [`FreeWake::loads`] (the far wake's
+    /// `far_wake_motion = "momentum"` reads its C_T).
+    pub thrust_n: f64,
+    /// Rotor aerodynamic torque (N m), for [`FreeWake::loads`].
+    pub torque_nm: f64,
+}
+
+/// Free-vortex wake of an isolated rotor: blades rigid with the kinematics of the model and its
+/// own lifting line ([`FreeWake::step`]), or blades whose lifting-line geometry and bound
+/// circulation a caller supplies every step ([`FreeWake::start_driven`],
+/// [`FreeWake::step_driven`]; the elastic rotor). Both drivers share one shedding, convection
+/// and core model ([`FreeWake::march`]). `Clone`: a wake state can be copied with the rotor
+/// that drives it.
+#[derive(Clone)]
 pub struct FreeWake {
     /// The rotor.
     pub model: RotorModel,
@@ -128,8 +151,8 @@ pub struct FreeWake {
     pub colloc_vel: Vec<[f64; 3]>,
     /// Flow and load per blade and panel at the last load update (index `b * panels + k`).
     pub samples: Vec<PanelSample>,
-    /// Section polar.
-    pub polar: Box<dyn SectionPolar>,
+    /// Section polar (shared: immutable).
+    pub polar: Arc<dyn SectionPolar>,
     /// Velocity summation.
     pub eval: Evaluator,
     /// Segments in the last velocity evaluation.
@@ -146,6 +169,9 @@ pub struct FreeWake {
     pub evaluations: usize,
     /// Peters-He near-field blend of the blade inflow (`[wake] peters_he_blend` > 0).
     pub blend: Option<NearFieldBlend>,
+    /// Whether a caller drives the blades ([`FreeWake::start_driven`]): the wake then has no
+    /// lifting line of its own and evaluates no collocation points.
+    driven: bool,
 }
 
 impl FreeWake {
@@ -175,13 +201,13 @@ impl FreeWake {
         let nb = model.blades;
         let nt = opts.physics.trailers;
         let np = span.panels();
-        let polar: Box<dyn SectionPolar> = match opts.physics.polar {
-            WakePolar::Linear => Box::new(LinearPolar {
+        let polar: Arc<dyn SectionPolar> = match opts.physics.polar {
+            WakePolar::Linear => Arc::new(LinearPolar {
                 cl_max: opts.physics.cl_max,
                 cd0: opts.physics.cd0,
             }),
             WakePolar::Table => {
-                Box::new(TablePolar::from_model(model, resolve).map_err(|e| match e {
+                Arc::new(TablePolar::from_model(model, resolve).map_err(|e| match e {
                     AeroError::Input(m) => WakeError::Input(crate::error::InputError(m)),
                     AeroError::Numerical(m) => WakeError::NonFinite(m),
                 })?)
@@ -212,6 +238,7 @@ impl FreeWake {
             checked_fallbacks: 0,
             evaluations: 0,
             blend: None,
+            driven: false,
             span,
         };
         w.check_blade_symmetry()?;
@@ -228,7 +255,7 @@ impl FreeWake {
 
     /// Replace the section polar (the aero module's airfoil tables plug in here).
     pub fn set_polar(&mut self, polar: Box<dyn SectionPolar>) {
-        self.polar = polar;
+        self.polar = Arc::from(polar);
     }
 
     pub(super) fn nb(&self) -> usize {
@@ -485,11 +512,138 @@ impl FreeWake {
     }
 
     /// Advance the wake and the blades by one azimuth step: one batched velocity evaluation at
-    /// all wake nodes and all collocation points.
+    /// all wake nodes and all collocation points (the rigid blades and the wake's own lifting
+    /// line; a driven wake steps with [`FreeWake::step_driven`]).
     pub fn step(&mut self) -> Result<(), WakeError> {
+        if self.driven {
+            return Err(WakeError::Input(crate::error::InputError(
+                "the wake is driven by external blades: step it with FreeWake::step_driven".into(),
+            )));
+        }
+        let psi_old = self.psi;
+        let psi_new = psi_old + self.dpsi();
+        let roots = self.roots(psi_new);
+        self.march(&roots)?;
+        let psi_loads = if self.opts.numerics.scheme == WakeScheme::Euler {
+            psi_old
+        } else {
+            psi_new
+        };
+        self.update_loads(psi_loads, self.opts.numerics.relax);
+        self.advance_blend(psi_loads)?;
+        if self.opts.physics.blade_symmetry {
+            self.copy_blade0();
+        }
+        Ok(())
+    }
+
+    /// Hand the blades to a caller: the wake restarts impulsively from the lifting-line nodes
+    /// `nodes` (index `b * trailers + m`, m, frame H) with zero circulation, and from now on
+    /// advances only by [`FreeWake::step_driven`]. Only before the first step and from an
+    /// impulsive start; the Peters-He blend needs the wake's own lifting line and is refused.
+    pub fn start_driven(&mut self, nodes: &[[f64; 3]]) -> Result<(), WakeError> {
+        let bad = |m: String| Err(WakeError::Input(crate::error::InputError(m)));
+        if self.steps > 0 || self.opts.numerics.initial != WakeInitial::Impulsive {
+            return bad(
+                "rotor model: wake.initial: a wake driven by external blades starts impulsively (\"impulsive\") and before its first step".into(),
+            );
+        }
+        if self.blend.is_some() {
+            return bad(
+                "rotor model: wake.peters_he_blend must be 0 for a wake driven by external blades (the blend acts on the wake's own lifting line)".into(),
+            );
+        }
+        self.check_nodes(nodes)?;
+        self.lattice = Lattice::new(self.n_age, nodes);
+        self.gamma.fill(0.0);
+        self.gamma_bound.fill(0.0);
+        self.ring.fill(0.0);
+        self.samples.fill(PanelSample::default());
+        self.colloc_vel.clear();
+        self.loads = Loads::default();
+        self.driven = true;
+        Ok(())
+    }
+
+    fn check_nodes(&self, nodes: &[[f64; 3]]) -> Result<(), WakeError> {
+        let n = self.nb() * self.nt();
+        if nodes.len() != n {
+            return Err(WakeError::Input(crate::error::InputError(format!(
+                "driven wake: {} lifting-line nodes given, {n} expected (blades x wake.trailers)",
+                nodes.len()
+            ))));
+        }
+        if let Some(i) = nodes.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+            return Err(WakeError::NonFinite(format!(
+                "lifting-line node {i} at step {}",
+                self.steps + 1
+            )));
+        }
+        Ok(())
+    }
+
+    /// One step driven by the caller's blades ([`FreeWake::start_driven`] first): the bound
+    /// circulation `d.gamma_m2_s` is relaxed into the wake's (`gamma_bound += relax (Gamma -
+    /// gamma_bound)`, `wake.relax`) and rolled up as in [`FreeWake::step`], and the wake sheds it
+    /// and convects with the lifting line at `d.nodes` (the new level) by the same
+    /// [`FreeWake::march`] as the rigid blades. No collocation points are evaluated: the caller
+    /// asks for the induced velocity where it needs it ([`FreeWake::induced_at`]).
+    pub fn step_driven(&mut self, d: &BladeDrive) -> Result<(), WakeError> {
+        if !self.driven {
+            return Err(WakeError::Input(crate::error::InputError(
+                "FreeWake::step_driven before FreeWake::start_driven".into(),
+            )));
+        }
+        self.check_nodes(d.nodes)?;
+        let (nb, np) = (self.nb(), self.np());
+        if d.gamma_m2_s.len() != nb * np || !d.gamma_m2_s.iter().all(|g| g.is_finite()) {
+            return Err(WakeError::NonFinite(format!(
+                "driven wake: {} bound circulations given ({} expected, all finite) at step {}",
+                d.gamma_m2_s.len(),
+                nb * np,
+                self.steps + 1
+            )));
+        }
+        let relax = self.opts.numerics.relax;
+        let search = self.rollup_panels();
+        let mut gmax = 0.0f64;
+        for b in 0..nb {
+            let r = b * np..(b + 1) * np;
+            for (gb, g) in self.gamma_bound[r.clone()]
+                .iter_mut()
+                .zip(&d.gamma_m2_s[r.clone()])
+            {
+                *gb += relax * (g - *gb);
+                gmax = gmax.max(gb.abs());
+            }
+            let (rolled, _) = super::lifting::roll_up(&self.gamma_bound[r.clone()], search);
+            self.gamma[r].copy_from_slice(&rolled);
+        }
+        let m = &self.model;
+        let rho = m.atmosphere.density_kg_m3;
+        let big_r = m.radius_m;
+        let area = PI * big_r * big_r;
+        let vt = m.tip_speed_m_s();
+        self.loads = Loads {
+            thrust_n: d.thrust_n,
+            torque_nm: d.torque_nm,
+            ct: d.thrust_n / (rho * area * vt * vt),
+            cq: d.torque_nm / (rho * area * big_r * vt * vt),
+            gamma_max_m2_s: gmax,
+        };
+        self.march(d.nodes)?;
+        if self.opts.physics.blade_symmetry {
+            self.copy_blade0();
+        }
+        Ok(())
+    }
+
+    /// The step both drivers share: shed the current bound circulation (ring 0), convect the
+    /// markers with one batched evaluation per level of the scheme, with the lifting-line nodes
+    /// at `roots` at the new level, grow and strain the cores, advance the azimuth.
+    fn march(&mut self, roots: &[[f64; 3]]) -> Result<(), WakeError> {
         let dpsi = self.dpsi();
         let psi_new = self.psi + dpsi;
-        let roots = self.roots(psi_new);
         let scheme = self.opts.numerics.scheme;
         if scheme == WakeScheme::Pc2b {
             self.shift();
@@ -497,7 +651,7 @@ impl FreeWake {
         let mut lat = std::mem::replace(&mut self.lattice, Lattice::new(1, &[]));
         let psi_old = self.psi;
         let omega = self.model.omega_rad_s;
-        let res = lat.step(scheme, dpsi, omega, &roots, |level, pos, count| {
+        let res = lat.step(scheme, dpsi, omega, roots, |level, pos, count| {
             let psi = if level == 0 { psi_old } else { psi_new };
             self.evaluate(psi, pos, count)
         });
@@ -509,17 +663,12 @@ impl FreeWake {
         self.strain();
         self.psi = psi_new;
         self.steps += 1;
-        let psi_loads = if scheme == WakeScheme::Euler {
-            psi_old
-        } else {
-            psi_new
-        };
-        self.update_loads(psi_loads, self.opts.numerics.relax);
-        self.advance_blend(psi_loads)?;
-        if self.opts.physics.blade_symmetry {
-            self.copy_blade0();
-        }
         Ok(())
+    }
+
+    /// Whether the blades are driven by a caller ([`FreeWake::start_driven`]).
+    pub fn is_driven(&self) -> bool {
+        self.driven
     }
 
     /// Advance the Peters-He states of the near-field blend (if any) under the new loads.
@@ -562,9 +711,13 @@ impl FreeWake {
                 pts.push(pos[f * na + j]);
             }
         }
-        let colloc = self.colloc_points(psi);
-        for p in &colloc[..ne * np] {
-            pts.push(*p);
+        // A driven wake has no collocation points of its own.
+        let nc = if self.driven { 0 } else { np };
+        if nc > 0 {
+            let colloc = self.colloc_points(psi);
+            for p in &colloc[..ne * np] {
+                pts.push(*p);
+            }
         }
         let ev = self
             .eval
@@ -652,10 +805,10 @@ impl FreeWake {
                 self.opts.numerics.max_induced_over_tip_speed
             )));
         }
-        self.colloc_vel = v[q..q + ne * np].to_vec();
+        self.colloc_vel = v[q..q + ne * nc].to_vec();
         for b in ne..nb {
             let a = self.blade_angle(b);
-            for k in 0..np {
+            for k in 0..nc {
                 self.colloc_vel.push(rot_z(a, self.colloc_vel[k]));
             }
         }
