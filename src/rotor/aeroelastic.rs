@@ -1,5 +1,6 @@
 //! The coupled aeroelastic rotor: the multibody rotor of [`super::build`] with blade-element
-//! aerodynamics on its deformed elastic blades and finite-state inflow, marched in time.
+//! aerodynamics on its deformed elastic blades and finite-state inflow or the free-vortex wake
+//! ([`super::wake_inflow`]), marched in time.
 //!
 //! # The step (this module owns the coupling order)
 //! From `t` to `t + dt` (`dt = dpsi / Omega`):
@@ -7,19 +8,26 @@
 //! 2. **section loads**: at every load point of every blade beam (the beam's Gauss points) the
 //!    section motion (position, frame, velocity, angular velocity and acceleration, from the
 //!    beam: [`crate::structure::beam::LoadPoint`]) and the air velocity (free stream plus the
-//!    induced inflow at the point's radius and azimuth) go through the shared blade-element path
+//!    induced inflow at the point's radius and azimuth, or, with `aero.inflow = "free-wake"`,
+//!    the wake's held induced velocity at the point) go through the shared blade-element path
 //!    ([`crate::aero::blade`]: flow, static table or ONERA-EDLIN, loads), and the force and
 //!    moment per span become the beam's line load;
 //! 3. the structure takes one generalized-alpha step ([`crate::structure::integrator`]);
 //! 4. the stall states advance over the step with the inputs of step 2, and the inflow states
 //!    with the blade normal loads of step 2 (Peters-He / Pitt-Peters / uniform momentum);
-//! 5. hub loads (the shaft reaction) and blade outputs are recorded.
+//! 5. hub loads (the shaft reaction) and blade outputs are recorded;
+//! 6. free wake only, on every `wake.dpsi_deg / dpsi_deg`-th step: the sections'
+//!    Kutta-Joukowski circulation of step 2 is shed into the wake with the lifting line on the
+//!    deformed blades, the wake convects, and its induced velocity at the stations' new
+//!    positions is held for the next wake step ([`super::wake_inflow`]: method, limits,
+//!    refused inputs).
 //!
 //! **How the aerodynamic loads enter the Newton iterations**: they are refreshed on every
 //! Newton iterate ([`crate::structure::integrator::Integrator::step_with`]): the section loads
 //! follow the iterate's motion (aerodynamic damping and stiffness act implicitly), while the
 //! stall states and the inflow are held at their start-of-step values and advance once the
-//! step is accepted. The iteration matrix has no aerodynamic Jacobian, so the Newton
+//! step is accepted (the free wake's induced velocity is held over a whole wake step, so a
+//! section's air velocity changes within it only through its own motion). The iteration matrix has no aerodynamic Jacobian, so the Newton
 //! convergence is linear where the loads depend strongly on the motion. (Loads frozen over the
 //! step, an explicit staggered coupling, let a 5/rev torsion-flap mode grow by about 45 % per
 //! revolution at 4 deg steps.)
@@ -31,13 +39,14 @@
 //! so `x_s = -e_2`, `y_s = e_1`, `z_s = e_3`.
 
 use super::build::{BladeHandles, RotorError, RotorStructure};
+use super::wake_inflow::{StationRef, WakeInflow};
 use crate::aero::blade::{
     self as be, SectionInput, SectionModel, SectionMotion, SectionOutput, SectionParams,
     SectionState, SpanAirfoils, TipLoss,
 };
 use crate::aero::inflow::{self, InflowInput, InflowKind, InflowParams, InflowState};
 use crate::aero::AeroError;
-use crate::model::rotor::{Flight, RotorModel};
+use crate::model::rotor::{Flight, InflowModel, RotorModel};
 use crate::structure::beam::LoadPoint;
 use crate::structure::integrator::Integrator;
 use crate::structure::{StructureError, System, V6};
@@ -146,8 +155,18 @@ struct Station {
     params: Arc<SectionParams>,
     /// Stall state.
     state: SectionState,
-    /// Inflow shape functions at r/R.
+    /// Inflow shape functions at r/R (finite-state inflow; empty with the free wake).
     shapes: Vec<f64>,
+}
+
+/// The inflow of the coupled rotor: finite-state (uniform, Pitt-Peters, Peters-He) or the free
+/// wake driven by the blades.
+#[derive(Clone)]
+enum Inflow {
+    /// Finite-state inflow: parameters, states, flight input.
+    Finite(InflowParams, InflowState, InflowInput),
+    /// The free-vortex wake ([`super::wake_inflow`]).
+    Wake(Box<WakeInflow>),
 }
 
 /// Per-step aerodynamic results of one blade station (for outputs).
@@ -170,9 +189,7 @@ pub struct AeroelasticRotor {
     pub rotor: RotorStructure,
     integ: Integrator,
     stations: Vec<Vec<Station>>,
-    inflow_p: InflowParams,
-    inflow_s: InflowState,
-    flow_in: InflowInput,
+    inflow: Inflow,
     v_inf_h: Vector3<f64>,
     rho: f64,
     radius_m: f64,
@@ -209,11 +226,23 @@ fn motion_of(lp: &LoadPoint) -> SectionMotion {
     }
 }
 
-/// Inflow model of the rotor file's `aero.inflow` (free wake not coupled to the elastic rotor).
-fn inflow_kind(m: &RotorModel) -> Result<InflowKind, AeroError> {
-    inflow::kind_of(&m.aero).ok_or_else(|| {
+/// Bad rotor-file input as the rotor's input error (it carries an
+/// [`crate::error::InputError`], so the binary exits 2).
+fn input_error(e: AeroError) -> AeroelasticError {
+    match e {
+        AeroError::Input(m) => RotorError::Input(crate::error::InputError(m)).into(),
+        o => o.into(),
+    }
+}
+
+/// Finite-state inflow model of the rotor file's `aero.inflow` (`None`: the free wake).
+fn inflow_kind(m: &RotorModel) -> Result<Option<InflowKind>, AeroError> {
+    if m.aero.inflow == InflowModel::FreeWake {
+        return Ok(None);
+    }
+    inflow::kind_of(&m.aero).map(Some).ok_or_else(|| {
         AeroError::Input(format!(
-            "rotor model: aero.inflow = '{}': the elastic rotor runs uniform, pitt-peters or peters-he inflow",
+            "rotor model: aero.inflow = '{}': the elastic rotor runs uniform, pitt-peters, peters-he or free-wake inflow",
             m.aero.inflow
         ))
     })
@@ -236,8 +265,12 @@ impl AeroelasticRotor {
         let dpsi = 2.0 * PI / steps_per_rev as f64;
         let mut integ = Integrator::new(opts.rho_inf, dpsi / omega).map_err(RotorError::from)?;
         integ.p.tol = opts.newton_tol;
-        let kind = inflow_kind(m)?;
-        let inflow_p = InflowParams::new(kind)?;
+        let kind = inflow_kind(m).map_err(input_error)?;
+        if kind.is_none() {
+            // refuse bad free-wake input before the statics of the start
+            super::wake_inflow::steps_per_wake_step(m, opts.dpsi_deg).map_err(input_error)?;
+        }
+        let inflow_p = InflowParams::new(kind.unwrap_or(InflowKind::Uniform))?;
         let airfoils = SpanAirfoils::from_model(m, &crate::aero::airfoil::by_name)?;
         let models = be::section_models(&airfoils, m.aero.dynamic_stall)?;
         let rr = m.radius_m;
@@ -266,7 +299,11 @@ impl AeroelasticRotor {
                         min_unsteady_speed_m_s: 0.1 * m.tip_speed_m_s(),
                     }),
                     state: SectionState::default(),
-                    shapes: inflow_p.shapes(r / rr),
+                    shapes: if kind.is_some() {
+                        inflow_p.shapes(r / rr)
+                    } else {
+                        Vec::new()
+                    },
                 });
             }
             stations.push(v);
@@ -283,9 +320,9 @@ impl AeroelasticRotor {
             rotor,
             integ,
             stations,
-            inflow_p,
-            inflow_s,
-            flow_in,
+            // with the free wake a placeholder until the wake is built on the settled blades
+            // below (the in-vacuo statics of the start use no inflow)
+            inflow: Inflow::Finite(inflow_p, inflow_s, flow_in),
             v_inf_h,
             rho: m.atmosphere.density_kg_m3,
             radius_m: rr,
@@ -302,6 +339,24 @@ impl AeroelasticRotor {
             aero_power_w: 0.0,
         };
         me.settle()?;
+        if kind.is_none() {
+            // the wake starts from the lifting line of the settled (in-vacuo) blades
+            let refs = me
+                .stations
+                .iter()
+                .map(|b| {
+                    b.iter()
+                        .map(|st| StationRef {
+                            point: st.point,
+                            r_over_r: st.r_over_r,
+                            chord_m: st.params.chord_m,
+                        })
+                        .collect()
+                })
+                .collect();
+            let w = WakeInflow::new(m, opts.dpsi_deg, &me.rotor.system, &me.rotor.blades, refs)?;
+            me.inflow = Inflow::Wake(Box::new(w));
+        }
         Ok(me)
     }
 
@@ -370,15 +425,7 @@ impl AeroelasticRotor {
     fn apply_loads(&mut self, t_s: f64) -> Result<Vec<f64>, AeroelasticError> {
         let ctx = self.load_context();
         let RotorStructure { system, blades, .. } = &mut self.rotor;
-        let l = section_loads(
-            system,
-            blades,
-            &self.stations,
-            &self.inflow_p,
-            &self.inflow_s,
-            &ctx,
-            t_s,
-        )?;
+        let l = section_loads(system, blades, &self.stations, &self.inflow, &ctx, t_s)?;
         self.records = l.records;
         self.aero_power_w = l.power_w;
         Ok(l.forcing)
@@ -426,9 +473,9 @@ impl AeroelasticRotor {
         let ctx = self.load_context();
         {
             let RotorStructure { system, blades, .. } = &mut self.rotor;
-            let (stations, ip, is) = (&self.stations, &self.inflow_p, &self.inflow_s);
+            let (stations, inflow) = (&self.stations, &self.inflow);
             let mut refresh = |sys: &mut System| -> Result<(), AeroelasticError> {
-                section_loads(sys, blades, stations, ip, is, &ctx, t1)?;
+                section_loads(sys, blades, stations, inflow, &ctx, t1)?;
                 Ok(())
             };
             let info = self
@@ -451,13 +498,9 @@ impl AeroelasticRotor {
         // before its correction): evaluate once more on the accepted state
         let forcing = self.apply_loads(t1)?;
         self.advance_sections(t0)?;
-        inflow::update_states(
-            &self.inflow_p,
-            self.dpsi,
-            &self.flow_in,
-            &forcing,
-            &mut self.inflow_s,
-        )?;
+        if let Inflow::Finite(p, s, input) = &mut self.inflow {
+            inflow::update_states(p, self.dpsi, input, &forcing, s)?;
+        }
         self.step += 1;
         let h = self.rotor.hub_loads();
         if h.iter().any(|v| !v.is_finite()) {
@@ -467,12 +510,38 @@ impl AeroelasticRotor {
                 rev,
             });
         }
+        if let Inflow::Wake(w) = &mut self.inflow {
+            let RotorStructure { system, blades, .. } = &self.rotor;
+            let lf = system.load_factor;
+            w.after_step(self.step, system, blades, &self.records, lf, h)?;
+        }
         Ok(())
     }
 
-    /// Mean induced inflow ratio of the inflow model (its first state's mean value).
+    /// Mean induced inflow ratio of the inflow model (its first state's mean value; with the
+    /// free wake the r-weighted mean of `-v_z / (Omega R)` over the stations).
     pub fn mean_inflow(&self) -> f64 {
-        self.inflow_p.lambda_m(&self.inflow_s.x)
+        match &self.inflow {
+            Inflow::Finite(p, s, _) => p.lambda_m(&s.x),
+            Inflow::Wake(w) => w.mean_inflow(self.omega * self.radius_m),
+        }
+    }
+
+    /// The lifting-line nodes of the free wake on the present deformed blades (index `b *
+    /// trailers + m`, m, frame H); `None` without the free wake.
+    pub fn wake_lifting_line(&self) -> Option<Vec<[f64; 3]>> {
+        match &self.inflow {
+            Inflow::Wake(w) => Some(w.lifting_line(&self.rotor.system, &self.rotor.blades)),
+            Inflow::Finite(..) => None,
+        }
+    }
+
+    /// The free wake driven by the blades (`None` without it).
+    pub fn free_wake(&self) -> Option<&crate::aero::wake::FreeWake> {
+        match &self.inflow {
+            Inflow::Wake(w) => Some(w.wake()),
+            Inflow::Finite(..) => None,
+        }
     }
 
     /// Rotor speed (rad/s).
@@ -511,8 +580,7 @@ fn section_loads(
     sys: &mut System,
     blades: &[BladeHandles],
     stations: &[Vec<Station>],
-    inflow_p: &InflowParams,
-    inflow_s: &InflowState,
+    inflow: &Inflow,
     c: &LoadContext,
     t_s: f64,
 ) -> Result<Loads, AeroelasticError> {
@@ -523,17 +591,24 @@ fn section_loads(
         let pts = sys.beams[b.beam].load_points(&sys.nodes);
         let mut loads = vec![V6::zeros(); pts.len()];
         let mut rec = Vec::with_capacity(stations[k].len());
-        for st in &stations[k] {
+        for (i, st) in stations[k].iter().enumerate() {
             let lp = &pts[st.point];
             let p = lp.position_m;
             let psi = p.y.atan2(p.x);
-            let rb = p.x.hypot(p.y) / c.radius_m;
-            let shapes = inflow_p.shapes(rb.min(1.0));
-            let lam = inflow_p.induced_from_shapes(&inflow_s.x, &shapes, psi);
+            let v_i = match inflow {
+                Inflow::Finite(ip, is, _) => {
+                    let rb = p.x.hypot(p.y) / c.radius_m;
+                    let shapes = ip.shapes(rb.min(1.0));
+                    let lam = ip.induced_from_shapes(&is.x, &shapes, psi);
+                    -Vector3::z() * (lam * c.tip_speed_m_s)
+                }
+                Inflow::Wake(w) => w.induced(k, i),
+            };
+            let lam = -v_i.z / c.tip_speed_m_s;
             let f = lp.frame;
             let input = SectionInput {
                 motion: motion_of(lp),
-                v_air_m_s: c.v_inf_h - Vector3::z() * (lam * c.tip_speed_m_s),
+                v_air_m_s: c.v_inf_h + v_i,
                 tip_loss: c.tip_loss.then(|| TipLoss {
                     blades: c.blades,
                     r_over_r: st.r_over_r,
@@ -553,7 +628,9 @@ fn section_loads(
             }
             loads[st.point] = V6::new(fo.x, fo.y, fo.z, mo.x, mo.y, mo.z);
             power -= st.weight_m * (fo.dot(&lp.velocity_m_s) + mo.dot(&lp.angular_velocity_rad_s));
-            forcing_loads.push((st.shapes.as_slice(), psi, fo.z * st.weight_m / c.norm));
+            if !st.shapes.is_empty() {
+                forcing_loads.push((st.shapes.as_slice(), psi, fo.z * st.weight_m / c.norm));
+            }
             rec.push(StationRecord {
                 r_over_r: st.r_over_r,
                 out,
@@ -568,11 +645,14 @@ fn section_loads(
     // the beams scale their line loads by the load factor (ramp-on); so do the inflow forcing
     // and the power
     let lf = sys.load_factor;
-    let forcing = inflow_p
-        .forcing_from_shapes(&forcing_loads)
-        .into_iter()
-        .map(|f| f * lf)
-        .collect();
+    let forcing = match inflow {
+        Inflow::Finite(ip, ..) => ip
+            .forcing_from_shapes(&forcing_loads)
+            .into_iter()
+            .map(|f| f * lf)
+            .collect(),
+        Inflow::Wake(_) => Vec::new(),
+    };
     Ok(Loads {
         forcing,
         records,

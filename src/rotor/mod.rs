@@ -7,7 +7,9 @@
 //!   fan plot ([`build::IsolatedBlade`]).
 //! - [`swashplate`]: servo strokes <-> blade pitch controls ([`swashplate::SwashplateKinematics`]).
 //! - [`fan`]: modes over rotor speed with branch labels (`hhc rotor fan`).
-//! - [`aeroelastic`]: the coupled step (structure, section loads, stall, inflow) and its order.
+//! - [`aeroelastic`]: the coupled step (structure, section loads, stall, inflow) and its order;
+//!   [`wake_inflow`]: the free-vortex wake driven by the elastic blades (`aero.inflow =
+//!   "free-wake"`).
 //! - [`run`]: revolution records, powers, the trim plant; [`study`]: trim and run studies and
 //!   their CSV outputs; [`history`]: marches under commanded servo strokes.
 //! - [`harmonics`]: the recursive Fourier filter (N/rev harmonics over the last revolution).
@@ -22,6 +24,7 @@ pub mod run;
 pub mod study;
 pub mod swashplate;
 pub mod trim;
+pub mod wake_inflow;
 
 pub use build::{BladeHandles, IsolatedBlade, RotorError, RotorStructure};
 pub use swashplate::SwashplateKinematics;

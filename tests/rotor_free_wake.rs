@@ -1,0 +1,260 @@
+//! The free-vortex wake as the inflow of the coupled elastic rotor (issue #15,
+//! `rotor::wake_inflow`):
+//! - one wake, two drivers: a wake stepped with the rigid blades' nodes and circulation from
+//!   outside retraces the rigid wake's own march;
+//! - hover thrust of the elastic rotor with the free wake against the rigid-blade free wake
+//!   (`aero::wake::coupled::run`, same collective and coning) and against the elastic rotor
+//!   with Peters-He inflow;
+//! - stiff blades: the lifting line is the rigid blade's straight line;
+//! - bad input (tip loss, wake step not a multiple of the rotor step) names the field.
+//!
+//! A coarse UH-60A (3 elements of order 4 a blade, 4 deg rotor steps) and a short coarse wake
+//! (6 trailers, 1.5 revolutions, 12 deg steps: 3 rotor steps a wake step).
+
+mod common;
+
+use hhc::aero::wake::rotor::BladeDrive;
+use hhc::aero::wake::{Evaluator, FreeWake};
+use hhc::model::condition::Condition;
+use hhc::model::rotor::{InflowModel, RotorModel};
+use hhc::rotor::aeroelastic::{AeroelasticOptions, AeroelasticRotor};
+use hhc::rotor::study::{cold_start_servo, flight_of};
+use hhc::rotor::SwashplateKinematics;
+
+const DPSI: f64 = 4.0;
+
+fn coarse(inflow: InflowModel) -> RotorModel {
+    let mut m = RotorModel::load("uh60a").unwrap();
+    m.blade_structure.as_mut().unwrap().elements = 3;
+    m.aero.inflow = inflow;
+    m.aero.tip_loss = false;
+    m.aero.dynamic_stall = false;
+    m.wake = common::wake_opts(6, 1.5, 12.0);
+    m
+}
+
+fn hover_rotor(m: &RotorModel) -> (AeroelasticRotor, [f64; 3]) {
+    let c = Condition::load("hover").unwrap();
+    let u = cold_start_servo(m, &c).unwrap();
+    let r = AeroelasticRotor::new(
+        m,
+        &flight_of(m, &c),
+        u,
+        AeroelasticOptions {
+            dpsi_deg: DPSI,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    (r, u)
+}
+
+/// Mean thrust of the last two of `revs` revolutions, and their difference; the mean pitch of
+/// blade 1's section nearest 0.75 R over the last revolution (rad).
+fn settled_thrust(r: &mut AeroelasticRotor, u: [f64; 3], revs: usize) -> (f64, f64, f64) {
+    let n = r.steps_per_rev();
+    let mut t = Vec::new();
+    let mut pitch = 0.0;
+    for _ in 0..revs {
+        let (mut acc_t, mut acc_p) = (0.0, 0.0);
+        for _ in 0..n {
+            r.command_servos(u);
+            r.step().unwrap();
+            acc_t += r.rotor.hub_loads()[2] / n as f64;
+            acc_p += pitch75(r) / n as f64;
+        }
+        t.push(acc_t);
+        pitch = acc_p;
+    }
+    eprintln!("thrust by revolution: {t:.0?}");
+    let k = t.len();
+    (0.5 * (t[k - 1] + t[k - 2]), t[k - 1] - t[k - 2], pitch)
+}
+
+/// Pitch (rad) of blade 1's chord against the plane of rotation at the station nearest 0.75 R.
+fn pitch75(r: &AeroelasticRotor) -> f64 {
+    let rec = &r.records[0];
+    let s = rec
+        .iter()
+        .min_by(|a, b| {
+            (a.r_over_r - 0.75)
+                .abs()
+                .total_cmp(&(b.r_over_r - 0.75).abs())
+        })
+        .unwrap();
+    let x = s.input.motion.axes.column(0);
+    (-x.z).atan2(x.xy().norm())
+}
+
+/// The driven step is the rigid step's march: fed, every step, the rigid blades' lifting-line
+/// nodes at the new azimuth and the circulation the rigid lifting line solved at the end of the
+/// previous step (`relax = 1`, so relaxing it again changes nothing), a second wake's markers
+/// stay on the rigid wake's to rounding over a revolution.
+#[test]
+fn driven_wake_retraces_the_rigid_wake() {
+    let mut m = coarse(InflowModel::FreeWake);
+    m.control.collective_deg = 9.0;
+    let mut opts = common::wake_opts(6, 1.0, 15.0);
+    opts.numerics.relax = 1.0;
+    let mut a = FreeWake::new(&m, &opts, Evaluator::DirectF64).unwrap();
+    let mut b = FreeWake::new(&m, &opts, Evaluator::DirectF64).unwrap();
+    let (nt, na) = (a.trailers(), a.n_age);
+    let roots = |w: &FreeWake| -> Vec<[f64; 3]> {
+        (0..m.blades * nt).map(|f| w.lattice.pos[f * na]).collect()
+    };
+    b.start_driven(&roots(&a)).unwrap();
+    let mut worst = 0.0f64;
+    for _ in 0..24 {
+        let g = a.gamma_bound.clone();
+        let (t, q) = (a.loads.thrust_n, a.loads.torque_nm);
+        a.step().unwrap();
+        let nodes = roots(&a);
+        b.step_driven(&BladeDrive {
+            nodes: &nodes,
+            gamma_m2_s: &g,
+            thrust_n: t,
+            torque_nm: q,
+        })
+        .unwrap();
+        assert_eq!(a.lattice.count, b.lattice.count);
+        for (p, q) in a.lattice.pos.iter().zip(&b.lattice.pos) {
+            for c in 0..3 {
+                worst = worst.max((p[c] - q[c]).abs());
+            }
+        }
+    }
+    eprintln!("driven vs rigid wake: largest marker difference {worst:.2e} m");
+    assert!(worst < 1e-9, "{worst} m");
+    // the rigid driver refuses a driven wake and vice versa
+    assert!(b.step().is_err());
+}
+
+/// Hover at the cold-start collective: the elastic rotor with the free wake against the
+/// rigid-blade free wake at the same collective and coning, and against Peters-He.
+#[test]
+fn hover_thrust_against_the_rigid_free_wake_and_peters_he() {
+    let m = coarse(InflowModel::FreeWake);
+    let (mut r, u) = hover_rotor(&m);
+    let (t_fw, dt_fw, pitch) = settled_thrust(&mut r, u, 6);
+    // the coning of the elastic blades from the lifting line's tip node
+    let ll = r.wake_lifting_line().unwrap();
+    let nt = m.wake.physics.trailers;
+    let tip = ll[nt - 1];
+    let beta0 = (tip[2] / (tip[0].hypot(tip[1]) - m.hinge_offset_m)).atan();
+    // the rigid-blade free wake at the elastic blade's pitch at 0.75 R and its coning
+    let kin = SwashplateKinematics::from_model(&m).unwrap();
+    let theta = kin.controls(u);
+    let mut mr = m.clone();
+    let (_, twist75, _, _) = m.section_at(0.75);
+    mr.control.collective_deg = (pitch - twist75).to_degrees();
+    mr.flapping.beta0_deg = beta0.to_degrees();
+    mr.aero.revolutions = 4;
+    let rigid = hhc::aero::wake::coupled::run(
+        &mr,
+        &hhc::aero::airfoil::by_name,
+        Evaluator::Direct(hhc::compute::Backend::Cpu),
+    )
+    .unwrap();
+    let t_rigid = rigid.totals.thrust_n;
+    // the elastic rotor with Peters-He
+    let (mut rp, _) = hover_rotor(&coarse(InflowModel::PetersHe));
+    let (t_ph, _, _) = settled_thrust(&mut rp, u, 6);
+    eprintln!("rigid free wake by revolution: {:?}", rigid.history);
+    eprintln!(
+        "hover, commanded theta0 {:.2} deg, elastic pitch at 0.75 R {:.2} deg (root-equivalent {:.2}), coning {:.2} deg: elastic free wake {t_fw:.0} N (last two revolutions differ by {dt_fw:.0}), rigid free wake {t_rigid:.0} N ({:+.2} %), elastic Peters-He {t_ph:.0} N ({:+.2} %); mean inflow free wake {:.4}",
+        theta[0].to_degrees(),
+        pitch.to_degrees(),
+        mr.control.collective_deg,
+        beta0.to_degrees(),
+        100.0 * (t_rigid - t_fw) / t_fw,
+        100.0 * (t_ph - t_fw) / t_fw,
+        r.mean_inflow()
+    );
+    // The coarse hover free wake is aperiodic (docs/wake.md): the elastic rotor's revolution
+    // means swing by about 4 %, the rigid wake's by more, so the means agree to a few per cent
+    // (measured +0.5 %) once the pitch is the same; at the commanded collective the rigid blade
+    // (no elastic nose-down twist, 1.7 deg at 0.75 R) gave 40 % more thrust.
+    assert!(dt_fw.abs() < 0.06 * t_fw, "not settled");
+    assert!(
+        (t_rigid - t_fw).abs() < 0.04 * t_fw,
+        "rigid {t_rigid} vs {t_fw}"
+    );
+    // Peters-He (no tip loss) carries more thrust than the wake with its tip vortex (measured
+    // +2.8 %), by less than the 3-8 % a Prandtl tip loss takes off a hovering rotor.
+    let d = (t_ph - t_fw) / t_fw;
+    assert!(d > 0.0 && d < 0.08, "Peters-He {t_ph} vs free wake {t_fw}");
+}
+
+/// Stiff blades (EI and GJ x 1000): the lifting-line nodes lie on the straight line of the
+/// blade's root section (the rigid blade turned by its hinge angles) within 1 mm; the elastic
+/// blade's bend away from it.
+#[test]
+fn stiff_blade_lifting_line_is_the_rigid_blade() {
+    let dev = |scale: f64| {
+        let mut m = coarse(InflowModel::FreeWake);
+        m.blade_structure.as_mut().unwrap().stiffness_scale = scale;
+        let (mut r, u) = hover_rotor(&m);
+        for _ in 0..2 * r.steps_per_rev() {
+            r.command_servos(u);
+            r.step().unwrap();
+        }
+        let ll = r.wake_lifting_line().unwrap();
+        let nt = m.wake.physics.trailers;
+        let mut worst = 0.0f64;
+        for (k, b) in r.rotor.blades.iter().enumerate() {
+            let sys = &r.rotor.system;
+            let pts = sys.beams[b.beam].load_points(&sys.nodes);
+            let (p0, t0) = (pts[0].position_m, pts[0].frame.column(0).into_owned());
+            for j in 0..nt {
+                let x = nalgebra::Vector3::from(ll[k * nt + j]);
+                let rr = x - p0;
+                // distance from the root section's straight line
+                worst = worst.max((rr - t0 * rr.dot(&t0)).norm());
+            }
+        }
+        worst
+    };
+    let (stiff, elastic) = (dev(1e3), dev(1.0));
+    eprintln!(
+        "lifting line off the root's straight line: stiff {stiff:.2e} m, elastic {elastic:.2e} m"
+    );
+    assert!(stiff < 1e-3, "stiff {stiff} m");
+    assert!(
+        elastic > 10.0 * stiff,
+        "elastic {elastic} m vs stiff {stiff} m"
+    );
+}
+
+/// Bad input names the field: tip loss with the free wake, a wake step that is not a multiple
+/// of the rotor's.
+#[test]
+fn free_wake_refuses_tip_loss_and_a_wake_step_off_the_rotor_step() {
+    let c = Condition::load("hover").unwrap();
+    let err = |m: &RotorModel| {
+        let u = [0.05; 3];
+        match AeroelasticRotor::new(
+            m,
+            &flight_of(m, &c),
+            u,
+            AeroelasticOptions {
+                dpsi_deg: DPSI,
+                ..Default::default()
+            },
+        ) {
+            Ok(_) => panic!("accepted"),
+            Err(e) => {
+                let any = anyhow::Error::new(e);
+                assert_eq!(hhc::error::exit_code(&any), 2, "{any:#}");
+                format!("{any:#}")
+            }
+        }
+    };
+    let mut m = coarse(InflowModel::FreeWake);
+    m.aero.tip_loss = true;
+    let e = err(&m);
+    assert!(e.contains("aero.tip_loss"), "{e}");
+    let mut m = coarse(InflowModel::FreeWake);
+    m.wake.numerics.dpsi_deg = 10.0;
+    let e = err(&m);
+    assert!(e.contains("wake.dpsi_deg"), "{e}");
+}
