@@ -243,7 +243,7 @@ impl WakeInflow {
         lf: f64,
         hub: [f64; 6],
     ) -> Result<(), AeroError> {
-        if step % self.every != 0 {
+        if !step.is_multiple_of(self.every) {
             return Ok(());
         }
         let colloc = self.wake.span.colloc_r.clone();
