@@ -16,6 +16,7 @@ use crate::model::rotor::{
 };
 use nalgebra::Vector3;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Rotor loads of the last step (hub frame H).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -91,7 +92,13 @@ impl Span {
     }
 }
 
-/// Free-vortex wake of an isolated rotor with rigid blades.
+/// Free-vortex wake of an isolated rotor: blades rigid with the kinematics of the model and its
+/// own lifting line ([`FreeWake::step`]), or blades whose lifting-line geometry and bound
+/// circulation a caller supplies every step ([`FreeWake::start_driven`],
+/// [`FreeWake::step_driven`]; the elastic rotor). Both drivers share one shedding, convection
+/// and core model ([`FreeWake::march`]). `Clone`: a wake state can be copied with the rotor
+/// that drives it.
+#[derive(Clone)]
 pub struct FreeWake {
     /// The rotor.
     pub model: RotorModel,
@@ -128,8 +135,8 @@ pub struct FreeWake {
     pub colloc_vel: Vec<[f64; 3]>,
     /// Flow and load per blade and panel at the last load update (index `b * panels + k`).
     pub samples: Vec<PanelSample>,
-    /// Section polar.
-    pub polar: Box<dyn SectionPolar>,
+    /// Section polar (shared: immutable).
+    pub polar: Arc<dyn SectionPolar>,
     /// Velocity summation.
     pub eval: Evaluator,
     /// Segments in the last velocity evaluation.
@@ -146,6 +153,9 @@ pub struct FreeWake {
     pub evaluations: usize,
     /// Peters-He near-field blend of the blade inflow (`[wake] peters_he_blend` > 0).
     pub blend: Option<NearFieldBlend>,
+    /// Whether a caller drives the blades ([`FreeWake::start_driven`]): the wake then has no
+    /// lifting line of its own and evaluates no collocation points.
+    pub(super) driven: bool,
 }
 
 impl FreeWake {
@@ -175,13 +185,13 @@ impl FreeWake {
         let nb = model.blades;
         let nt = opts.physics.trailers;
         let np = span.panels();
-        let polar: Box<dyn SectionPolar> = match opts.physics.polar {
-            WakePolar::Linear => Box::new(LinearPolar {
+        let polar: Arc<dyn SectionPolar> = match opts.physics.polar {
+            WakePolar::Linear => Arc::new(LinearPolar {
                 cl_max: opts.physics.cl_max,
                 cd0: opts.physics.cd0,
             }),
             WakePolar::Table => {
-                Box::new(TablePolar::from_model(model, resolve).map_err(|e| match e {
+                Arc::new(TablePolar::from_model(model, resolve).map_err(|e| match e {
                     AeroError::Input(m) => WakeError::Input(crate::error::InputError(m)),
                     AeroError::Numerical(m) => WakeError::NonFinite(m),
                 })?)
@@ -212,6 +222,7 @@ impl FreeWake {
             checked_fallbacks: 0,
             evaluations: 0,
             blend: None,
+            driven: false,
             span,
         };
         w.check_blade_symmetry()?;
@@ -228,7 +239,7 @@ impl FreeWake {
 
     /// Replace the section polar (the aero module's airfoil tables plug in here).
     pub fn set_polar(&mut self, polar: Box<dyn SectionPolar>) {
-        self.polar = polar;
+        self.polar = Arc::from(polar);
     }
 
     pub(super) fn nb(&self) -> usize {
@@ -485,11 +496,37 @@ impl FreeWake {
     }
 
     /// Advance the wake and the blades by one azimuth step: one batched velocity evaluation at
-    /// all wake nodes and all collocation points.
+    /// all wake nodes and all collocation points (the rigid blades and the wake's own lifting
+    /// line; a driven wake steps with [`FreeWake::step_driven`]).
     pub fn step(&mut self) -> Result<(), WakeError> {
+        if self.driven {
+            return Err(WakeError::Input(crate::error::InputError(
+                "the wake is driven by external blades: step it with FreeWake::step_driven".into(),
+            )));
+        }
+        let psi_old = self.psi;
+        let psi_new = psi_old + self.dpsi();
+        let roots = self.roots(psi_new);
+        self.march(&roots)?;
+        let psi_loads = if self.opts.numerics.scheme == WakeScheme::Euler {
+            psi_old
+        } else {
+            psi_new
+        };
+        self.update_loads(psi_loads, self.opts.numerics.relax);
+        self.advance_blend(psi_loads)?;
+        if self.opts.physics.blade_symmetry {
+            self.copy_blade0();
+        }
+        Ok(())
+    }
+
+    /// The step both drivers share: shed the current bound circulation (ring 0), convect the
+    /// markers with one batched evaluation per level of the scheme, with the lifting-line nodes
+    /// at `roots` at the new level, grow and strain the cores, advance the azimuth.
+    pub(super) fn march(&mut self, roots: &[[f64; 3]]) -> Result<(), WakeError> {
         let dpsi = self.dpsi();
         let psi_new = self.psi + dpsi;
-        let roots = self.roots(psi_new);
         let scheme = self.opts.numerics.scheme;
         if scheme == WakeScheme::Pc2b {
             self.shift();
@@ -497,7 +534,7 @@ impl FreeWake {
         let mut lat = std::mem::replace(&mut self.lattice, Lattice::new(1, &[]));
         let psi_old = self.psi;
         let omega = self.model.omega_rad_s;
-        let res = lat.step(scheme, dpsi, omega, &roots, |level, pos, count| {
+        let res = lat.step(scheme, dpsi, omega, roots, |level, pos, count| {
             let psi = if level == 0 { psi_old } else { psi_new };
             self.evaluate(psi, pos, count)
         });
@@ -509,16 +546,6 @@ impl FreeWake {
         self.strain();
         self.psi = psi_new;
         self.steps += 1;
-        let psi_loads = if scheme == WakeScheme::Euler {
-            psi_old
-        } else {
-            psi_new
-        };
-        self.update_loads(psi_loads, self.opts.numerics.relax);
-        self.advance_blend(psi_loads)?;
-        if self.opts.physics.blade_symmetry {
-            self.copy_blade0();
-        }
         Ok(())
     }
 
@@ -562,9 +589,13 @@ impl FreeWake {
                 pts.push(pos[f * na + j]);
             }
         }
-        let colloc = self.colloc_points(psi);
-        for p in &colloc[..ne * np] {
-            pts.push(*p);
+        // A driven wake has no collocation points of its own.
+        let nc = if self.driven { 0 } else { np };
+        if nc > 0 {
+            let colloc = self.colloc_points(psi);
+            for p in &colloc[..ne * np] {
+                pts.push(*p);
+            }
         }
         let ev = self
             .eval
@@ -652,10 +683,10 @@ impl FreeWake {
                 self.opts.numerics.max_induced_over_tip_speed
             )));
         }
-        self.colloc_vel = v[q..q + ne * np].to_vec();
+        self.colloc_vel = v[q..q + ne * nc].to_vec();
         for b in ne..nb {
             let a = self.blade_angle(b);
-            for k in 0..np {
+            for k in 0..nc {
                 self.colloc_vel.push(rot_z(a, self.colloc_vel[k]));
             }
         }

@@ -1,0 +1,134 @@
+//! The wake driven by external blades (the elastic rotor, `crate::rotor::wake_inflow`): the caller
+//! supplies the lifting-line nodes and the bound circulation of every step, and the wake sheds and
+//! convects them by the same [`FreeWake::march`] as its own rigid blades ([`FreeWake::step`]).
+
+use super::lifting;
+use super::march::Lattice;
+use super::rotor::{FreeWake, Loads, PanelSample};
+use super::WakeError;
+use crate::model::rotor::WakeInitial;
+use std::f64::consts::PI;
+
+/// The blades of one externally driven wake step ([`FreeWake::step_driven`]).
+#[derive(Debug, Clone, Copy)]
+pub struct BladeDrive<'a> {
+    /// Lifting-line node positions (the wake's span nodes, where the trailers leave the blade)
+    /// at the end of the step, index `b * trailers + m` (m, frame H).
+    pub nodes: &'a [[f64; 3]],
+    /// Bound circulation per panel to shed, before roll-up and relaxation, index
+    /// `b * panels + k` (m^2/s).
+    pub gamma_m2_s: &'a [f64],
+    /// Rotor thrust along the shaft (N), for [`FreeWake::loads`] (the far wake's
+    /// `far_wake_motion = "momentum"` reads its C_T).
+    pub thrust_n: f64,
+    /// Rotor aerodynamic torque (N m), for [`FreeWake::loads`].
+    pub torque_nm: f64,
+}
+
+impl FreeWake {
+    /// Hand the blades to a caller: the wake restarts impulsively from the lifting-line nodes
+    /// `nodes` (index `b * trailers + m`, m, frame H) with zero circulation, and from now on
+    /// advances only by [`FreeWake::step_driven`]. Only before the first step and from an
+    /// impulsive start; the Peters-He blend needs the wake's own lifting line and is refused.
+    pub fn start_driven(&mut self, nodes: &[[f64; 3]]) -> Result<(), WakeError> {
+        let bad = |m: String| Err(WakeError::Input(crate::error::InputError(m)));
+        if self.steps > 0 || self.opts.numerics.initial != WakeInitial::Impulsive {
+            return bad(
+                "rotor model: wake.initial: a wake driven by external blades starts impulsively (\"impulsive\") and before its first step".into(),
+            );
+        }
+        if self.blend.is_some() {
+            return bad(
+                "rotor model: wake.peters_he_blend must be 0 for a wake driven by external blades (the blend acts on the wake's own lifting line)".into(),
+            );
+        }
+        self.check_nodes(nodes)?;
+        self.lattice = Lattice::new(self.n_age, nodes);
+        self.gamma.fill(0.0);
+        self.gamma_bound.fill(0.0);
+        self.ring.fill(0.0);
+        self.samples.fill(PanelSample::default());
+        self.colloc_vel.clear();
+        self.loads = Loads::default();
+        self.driven = true;
+        Ok(())
+    }
+
+    fn check_nodes(&self, nodes: &[[f64; 3]]) -> Result<(), WakeError> {
+        let n = self.nb() * self.nt();
+        if nodes.len() != n {
+            return Err(WakeError::Input(crate::error::InputError(format!(
+                "driven wake: {} lifting-line nodes given, {n} expected (blades x wake.trailers)",
+                nodes.len()
+            ))));
+        }
+        if let Some(i) = nodes.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+            return Err(WakeError::NonFinite(format!(
+                "lifting-line node {i} at step {}",
+                self.steps + 1
+            )));
+        }
+        Ok(())
+    }
+
+    /// One step driven by the caller's blades ([`FreeWake::start_driven`] first): the bound
+    /// circulation `d.gamma_m2_s` is relaxed into the wake's (`gamma_bound += relax (Gamma -
+    /// gamma_bound)`, `wake.relax`) and rolled up as in [`FreeWake::step`], and the wake sheds it
+    /// and convects with the lifting line at `d.nodes` (the new level) by the same
+    /// [`FreeWake::march`] as the rigid blades. No collocation points are evaluated: the caller
+    /// asks for the induced velocity where it needs it ([`FreeWake::induced_at`]).
+    pub fn step_driven(&mut self, d: &BladeDrive) -> Result<(), WakeError> {
+        if !self.driven {
+            return Err(WakeError::Input(crate::error::InputError(
+                "FreeWake::step_driven before FreeWake::start_driven".into(),
+            )));
+        }
+        self.check_nodes(d.nodes)?;
+        let (nb, np) = (self.nb(), self.np());
+        if d.gamma_m2_s.len() != nb * np || !d.gamma_m2_s.iter().all(|g| g.is_finite()) {
+            return Err(WakeError::NonFinite(format!(
+                "driven wake: {} bound circulations given ({} expected, all finite) at step {}",
+                d.gamma_m2_s.len(),
+                nb * np,
+                self.steps + 1
+            )));
+        }
+        let relax = self.opts.numerics.relax;
+        let search = self.rollup_panels();
+        let mut gmax = 0.0f64;
+        for b in 0..nb {
+            let r = b * np..(b + 1) * np;
+            for (gb, g) in self.gamma_bound[r.clone()]
+                .iter_mut()
+                .zip(&d.gamma_m2_s[r.clone()])
+            {
+                *gb += relax * (g - *gb);
+                gmax = gmax.max(gb.abs());
+            }
+            let (rolled, _) = lifting::roll_up(&self.gamma_bound[r.clone()], search);
+            self.gamma[r].copy_from_slice(&rolled);
+        }
+        let m = &self.model;
+        let rho = m.atmosphere.density_kg_m3;
+        let big_r = m.radius_m;
+        let area = PI * big_r * big_r;
+        let vt = m.tip_speed_m_s();
+        self.loads = Loads {
+            thrust_n: d.thrust_n,
+            torque_nm: d.torque_nm,
+            ct: d.thrust_n / (rho * area * vt * vt),
+            cq: d.torque_nm / (rho * area * big_r * vt * vt),
+            gamma_max_m2_s: gmax,
+        };
+        self.march(d.nodes)?;
+        if self.opts.physics.blade_symmetry {
+            self.copy_blade0();
+        }
+        Ok(())
+    }
+
+    /// Whether the blades are driven by a caller ([`FreeWake::start_driven`]).
+    pub fn is_driven(&self) -> bool {
+        self.driven
+    }
+}
