@@ -7,6 +7,8 @@
 //! A coarse UH-60A (3 elements of order 4 per blade, uniform momentum inflow) keeps the test
 //! within seconds; the physics tested does not depend on the resolution.
 
+mod common;
+
 use hhc::model::condition::Condition;
 use hhc::model::rotor::RotorModel;
 use hhc::rotor::aeroelastic::{AeroelasticOptions, AeroelasticRotor};
@@ -126,7 +128,6 @@ fn run_from_cyclic_strokes_ramps_the_cyclic_on() {
 /// N m s/rad, about 32 % of critical), falls far outside.
 #[test]
 fn lag_mode_without_hinge_damping_decays_at_the_dampers_rate() {
-    use hhc::structure::SectionTable;
     let mut m = coarse();
     m.hinges.lag_damping_n_m_s_per_rad = 0.0;
     let c = Condition::load("hover").unwrap();
@@ -179,23 +180,8 @@ fn lag_mode_without_hinge_damping_decays_at_the_dampers_rate() {
     let nu_d = PI / half_period / omega;
 
     // the rigid-blade reference
-    let t = SectionTable::uh60a(1e9, 1e8).unwrap();
     let e = m.hinges.lag_offset_m.unwrap_or(m.hinge_offset_m);
-    let (mut s1, mut s2) = (0.0, 0.0);
-    for (k, &a) in t.stations.iter().enumerate() {
-        let b = t
-            .stations
-            .get(k + 1)
-            .copied()
-            .unwrap_or(m.radius_m)
-            .min(m.radius_m);
-        if b <= a {
-            continue;
-        }
-        let mu = t.sections[k].mass[(0, 0)];
-        s1 += mu * ((b - e).powi(2) - (a - e).powi(2)) / 2.0;
-        s2 += mu * ((b - e).powi(3) - (a - e).powi(3)) / 3.0;
-    }
+    let (s1, s2) = common::rigid_blade_moments(e, m.radius_m);
     let d = m.lag_damper.as_ref().unwrap();
     let (pa, pb) = (d.hub_point_m, d.blade_point_m);
     let (dx, dy) = (pb[0] - pa[0], pb[1] - pa[1]);

@@ -2,10 +2,11 @@
 //! torsion with the pitch-link stiffness, servo -> pitch kinematics on the multibody model, the
 //! N-bladed symmetry of the in-vacuo hub loads, and bad rotor files through the binary.
 
+mod common;
+
 use hhc::model::rotor::RotorModel;
 use hhc::rotor::{fan, RotorStructure, SwashplateKinematics};
 use hhc::structure::integrator::{GenAlpha, Integrator};
-use hhc::structure::SectionTable;
 use std::f64::consts::PI;
 
 fn uh60a() -> RotorModel {
@@ -16,23 +17,8 @@ fn uh60a() -> RotorModel {
 /// nu_beta^2 = 1 + e S / I, nu_zeta^2 = e S / I with S = int m (r - e) dr, I = int m (r - e)^2 dr
 /// over the blade (the piecewise-constant table integrated exactly, segment by segment).
 fn rigid_blade_per_rev(m: &RotorModel) -> (f64, f64) {
-    let t = SectionTable::uh60a(1e9, 1e8).unwrap();
     let e = m.hinge_offset_m;
-    let (mut s1, mut s2) = (0.0, 0.0);
-    for (k, &a) in t.stations.iter().enumerate() {
-        let b = t
-            .stations
-            .get(k + 1)
-            .copied()
-            .unwrap_or(m.radius_m)
-            .min(m.radius_m);
-        if b <= a {
-            continue;
-        }
-        let mu = t.sections[k].mass[(0, 0)];
-        s1 += mu * ((b - e).powi(2) - (a - e).powi(2)) / 2.0;
-        s2 += mu * ((b - e).powi(3) - (a - e).powi(3)) / 3.0;
-    }
+    let (s1, s2) = common::rigid_blade_moments(e, m.radius_m);
     ((1.0 + e * s1 / s2).sqrt(), (e * s1 / s2).sqrt())
 }
 
