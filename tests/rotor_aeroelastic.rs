@@ -276,3 +276,89 @@ fn forward_flight_nrev_hub_loads_converge_as_the_step_is_halved() {
         );
     }
 }
+
+/// The N-bladed symmetry in its harmonic form (issue #15): identical blades in a periodic state
+/// put only harmonics 0, N, 2N, ... of the rotor speed into the fixed-frame hub loads. The c8513
+/// strokes (theta0 15.5, theta1c 2.1, theta1s -1.2 deg) on the coarse blade with the embedded
+/// aerodynamics (Peters-He, ONERA), the cyclic ramped on over a first revolution (as
+/// `rotor::history::run_rotor` does), then 30 revolutions; the last revolution's harmonics
+/// 1 .. 2N+1 of every hub component other than the multiples of N, the drift of the revolution
+/// means removed, are compared with the largest N/rev amplitude of fz, mx, my.
+///
+/// Measured on the way (after 30 revolutions):
+/// - with the universal joint for the scissors: a 2/rev fz of 4.9 N (3.8e-3): the tilted plate
+///   turned at a rate fluctuating at 2/rev (now a constant-velocity joint);
+/// - at 4 deg steps the blade spacing is 22.5 steps: blades 2 and 4 sample their revolution half
+///   a step apart from 1 and 3, and a 6/rev fx of 0.034 N (2.6e-5) stays; at 3 deg (30 steps)
+///   it is gone;
+/// - what is left is a 1/rev fz of 1.9e-3 N, **1.5e-6** of the N/rev, the same at 40
+///   revolutions and at the Newton tolerance 1e-11 (not the transient, not the iterations'
+///   remainder; not identified). The issue asks 1e-6: not reached. The test holds 1e-5, which
+///   both defects above exceed.
+#[test]
+fn identical_blades_put_only_multiples_of_n_per_rev_into_the_hub_loads() {
+    use hhc::rotor::run::Revolution;
+    use hhc::rotor::swashplate::SwashplateKinematics;
+    let mut m = RotorModel::load("uh60a").unwrap();
+    m.blade_structure.as_mut().unwrap().elements = 3;
+    let c = Condition::load("c8513").unwrap();
+    let kin = SwashplateKinematics::from_model(&m).unwrap();
+    let u0 = kin.servo_strokes([15.5, 2.1, -1.2].map(f64::to_radians));
+    let u_start = kin.servo_strokes([15.5f64.to_radians(), 0.0, 0.0]);
+    let revs = 30;
+    let opts = AeroelasticOptions {
+        dpsi_deg: 3.0,
+        ..Default::default()
+    };
+    let mut r = AeroelasticRotor::new(&m, &flight_of(&m, &c), u_start, opts).unwrap();
+    let n = r.steps_per_rev();
+    r.revolution(&mut |i| {
+        let w = 0.5 * (1.0 - (PI * (i + 1) as f64 / n as f64).cos());
+        [0, 1, 2].map(|j| u_start[j] + w * (u0[j] - u_start[j]))
+    })
+    .unwrap();
+    let mut revs_run: Vec<Revolution> = Vec::new();
+    for _ in 0..revs {
+        revs_run.push(r.revolution(&mut |_| u0).unwrap());
+    }
+    let (prev, rev) = (&revs_run[revs - 2], &revs_run[revs - 1]);
+    let nb = m.blades;
+    let n_max = 2 * nb + 1;
+    // the slow drift of the settling state (the change of the revolution means) removed as a
+    // linear trend over the revolution, which would otherwise leak into the 1/rev
+    let (mean_prev, mean_last) = (prev.mean_hub(), rev.mean_hub());
+    let ns = rev.steps.len() as f64;
+    let psi0 = rev.steps[0].psi_deg.to_radians();
+    let mut drift = [0.0f64; 6];
+    let h: Vec<Vec<(usize, f64, f64)>> = (0..6)
+        .map(|k| {
+            let d = mean_last[k] - mean_prev[k];
+            drift[k] = d;
+            let f: Vec<f64> = rev
+                .steps
+                .iter()
+                .enumerate()
+                .map(|(i, s)| s.hub[k] - d * ((i as f64 + 0.5) / ns - 0.5))
+                .collect();
+            hhc::rotor::harmonics::revolution_harmonics(&f, psi0, n_max)
+        })
+        .collect();
+    eprintln!("change of the revolution means over the last revolution: {drift:?}");
+    let amp = |x: &(usize, f64, f64)| x.1.hypot(x.2);
+    let nrev = (2..5).map(|k| amp(&h[k][nb])).fold(0.0f64, f64::max);
+    let (mut worst, mut at) = (0.0f64, (0, 0));
+    for (k, hk) in h.iter().enumerate() {
+        for x in hk.iter().filter(|x| x.0 > 0 && x.0 % nb != 0) {
+            if amp(x) > worst {
+                worst = amp(x);
+                at = (k, x.0);
+            }
+        }
+    }
+    eprintln!(
+        "after {revs} revolutions: largest non-N/rev harmonic {worst:.3e} (component {}, {}/rev) against the N/rev {nrev:.1} ({:.2e})",
+        at.0, at.1, worst / nrev
+    );
+    assert!(nrev > 100.0, "the rotor carries N/rev loads: {nrev}");
+    assert!(worst < 1e-5 * nrev, "{worst:e} vs {nrev:e}");
+}

@@ -271,3 +271,63 @@ fn the_start_spins_rigidly_with_collective_and_feathers_with_the_cyclic() {
         "{rate} vs {expected}"
     );
 }
+
+/// The scissors drive the tilted rotating plate at exactly the hub's rate (a constant-velocity
+/// coupling): in vacuo with 2 deg of cyclic (the c8513 trim's theta1c 2.1, theta1s -1.2 deg) the
+/// plate's angular velocity along its own normal stays Omega through a revolution. A universal
+/// (Cardan) coupling with the plate's tilt b would make it swing at 2/rev by about
+/// `(1 - cos b) / cos b` either side (Cardan's `w_B / w_A = cos b / (1 - sin^2 b cos^2 psi)`):
+/// 4.01e-4 of Omega at the plate's 1.62 deg, and the model's universal joint, put in its place,
+/// measured +-4.01e-4 (26.98918..27.01084 rad/s). Measured with the constant-velocity joint:
+/// within 7e-9 of Omega.
+#[test]
+fn the_tilted_swashplate_turns_at_the_hubs_rate() {
+    let mut m = uh60a();
+    let bs = m.blade_structure.as_mut().unwrap();
+    bs.elements = 3;
+    bs.order = 3;
+    let mut r = RotorStructure::build(&m).unwrap();
+    let u = r.kinematics.servo_strokes([
+        10f64.to_radians(),
+        2.1f64.to_radians(),
+        -1.2f64.to_radians(),
+    ]);
+    r.set_servo_strokes(0.0, u, 0.0, u);
+    let steps = 90;
+    let rev_s = 2.0 * PI / m.omega_rad_s;
+    let mut integ = Integrator::with(GenAlpha {
+        rho_inf: 0.8,
+        dt: rev_s / steps as f64,
+        max_iter: 30,
+        tol: 1e-10,
+        max_cuts: 4,
+    })
+    .unwrap();
+    r.initialize(&integ).unwrap();
+    let [rs, _] = r.plate_nodes;
+    let (mut lo, mut hi, mut tilt) = (f64::MAX, f64::MIN, 0.0f64);
+    for _ in 0..steps {
+        integ.step(&mut r.system).unwrap();
+        let n = &r.system.nodes[rs];
+        let normal = n.r().column(2).into_owned();
+        let w = nalgebra::Vector3::new(n.v[3], n.v[4], n.v[5]).dot(&normal);
+        lo = lo.min(w);
+        hi = hi.max(w);
+        tilt = tilt.max(normal.z.acos());
+    }
+    let om = m.omega_rad_s;
+    let cardan = (1.0 - tilt.cos()) / tilt.cos();
+    eprintln!(
+        "plate tilt {:.3} deg: spin rate about the normal {lo:.9}..{hi:.9} rad/s (Omega {om:.9}); a Cardan coupling would swing by +-{:.2e} of Omega",
+        tilt.to_degrees(),
+        cardan
+    );
+    assert!(
+        tilt > 1f64.to_radians(),
+        "the cyclic tilts the plate: {tilt}"
+    );
+    assert!(
+        (hi - om).abs().max((lo - om).abs()) < 1e-3 * cardan * om,
+        "plate spin {lo}..{hi} vs Omega {om}"
+    );
+}

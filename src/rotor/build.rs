@@ -19,7 +19,8 @@
 //! - **Swashplate**: the rotating plate (rigid body) is driven by the shaft through the
 //!   scissors, whose two symmetric links together apply a pure torque about the shaft: they are
 //!   modelled by that net effect, a massless slider turning with the hub and sliding along the
-//!   shaft (prismatic joint) and a universal joint to the plate (free tilts, no relative spin).
+//!   shaft (prismatic joint) and a constant-velocity joint to the plate (free tilts, no relative
+//!   twist, so the tilted plate turns at exactly the hub's rate).
 //!   The non-rotating plate (rigid body) sits on it through a revolute bearing; a stationary
 //!   scissors (ground arm and link on revolute joints, a spherical joint at the plate) holds its
 //!   azimuth. The plates translate (collective) and tilt (cyclic) as the servos move them.
@@ -101,6 +102,8 @@ pub struct RotorStructure {
     pub nonrotating_nodes: Vec<NodeId>,
     /// The fuselage super-element under the shaft, if the model has one.
     pub fuselage: Option<super::fuselage::FuselageHandles>,
+    /// The swashplate's rotating and non-rotating plate nodes.
+    pub plate_nodes: [NodeId; 2],
 }
 
 /// One blade in the rotating frame, its pitch link ending on the hub (modal analysis, fan plot).
@@ -442,8 +445,9 @@ impl RotorStructure {
         }
         // Scissors: the two symmetric scissors act on the rotating plate as a pure torque about
         // the shaft; their net effect is a coupling on the shaft axis: a massless slider node
-        // that turns with the hub and slides along it (prismatic joint), and a universal joint
-        // from it to the rotating plate (free tilts, no relative spin).
+        // that turns with the hub and slides along it (prismatic joint), and a constant-velocity
+        // joint from it to the rotating plate (free tilts, no relative twist: the plate turns at
+        // the hub's rate; a universal joint made it fluctuate at 2/rev with the tilt squared).
         let slider = sys.add_node(zc, id);
         let j = Joint::new(
             &sys,
@@ -454,7 +458,7 @@ impl RotorStructure {
             id,
         )?;
         sys.add_joint(j)?;
-        let j = Joint::new(&sys, JointKind::Universal, Some(slider), rs, zc, id)?;
+        let j = Joint::new(&sys, JointKind::ConstantVelocity, Some(slider), rs, zc, id)?;
         sys.add_joint(j)?;
         // Bearing between the plates.
         let j = Joint::new(&sys, revolute(0.0), Some(rs), nrs, zc, id)?;
@@ -516,6 +520,7 @@ impl RotorStructure {
             kinematics,
             nonrotating_nodes,
             fuselage,
+            plate_nodes: [rs, nrs],
         })
     }
 

@@ -16,6 +16,16 @@
 //! | prismatic (axis 3) | `a1.d`, `a2.d`, the 3 rotation locks; prescribed: `a3.d = d0 + s(t)` |
 //! | spherical | 3 positions |
 //! | universal (axes 1 of A and 2 of B) | 3 positions, `a1.b2` |
+//! | constant velocity (axis 3 of each the shaft) | 3 positions, `a2.b1 - a1.b2` |
+//!
+//! The constant-velocity (homokinetic) joint allows the relative rotations without twist about
+//! axis 3: `a2.b1 - a1.b2` is `R_21 - R_12` of the relative rotation `R = F_A^T R_A^T R_B F_B`,
+//! four times the axis-3 component of its quaternion's vector part times its scalar part, so it
+//! vanishes exactly for the rotations about an axis perpendicular to axis 3 (and, by symmetry,
+//! to B's axis 3): the bend of a Rzeppa joint. A shaft turning at a constant rate then turns the
+//! tilted output at the same constant rate about its own axis 3, where the universal joint
+//! (Cardan) makes it fluctuate at twice the shaft frequency, `w_B / w_A = cos b / (1 - sin^2 b
+//! cos^2 psi)` for a bend b (valid for bends below 180 deg).
 //!
 //! The multipliers enter the residual as `B^T lambda` and, in the Newton matrices, as scaled
 //! multipliers (Bottasso, Bauchau & Cardona 2007). A revolute joint may carry a torsional spring
@@ -51,6 +61,9 @@ pub enum JointKind {
     Spherical,
     /// Points coincide, axis 1 of A stays perpendicular to axis 2 of B.
     Universal,
+    /// Points coincide, no relative twist about axis 3 (a homokinetic joint: the bend is free,
+    /// the output turns at the input's rate).
+    ConstantVelocity,
 }
 
 /// A joint between node A (or the ground) and node B.
@@ -135,7 +148,7 @@ impl Joint {
             JointKind::Revolute { angle, .. } => 5 + usize::from(angle.is_some()),
             JointKind::Prismatic { displacement } => 5 + usize::from(displacement.is_some()),
             JointKind::Spherical => 3,
-            JointKind::Universal => 4,
+            JointKind::Universal | JointKind::ConstantVelocity => 4,
         }
     }
 
@@ -228,6 +241,12 @@ impl Joint {
             JointKind::Universal => {
                 pos(&mut eqs);
                 eqs.push(dot(&col(&fa, 0), &col(&fb, 1)));
+            }
+            JointKind::ConstantVelocity => {
+                pos(&mut eqs);
+                let (p1, j1, h1) = dot(&col(&fa, 1), &col(&fb, 0));
+                let (p2, j2, h2) = dot(&col(&fa, 0), &col(&fb, 1));
+                eqs.push((p1 - p2, j1 - j2, h1 - h2));
             }
             JointKind::Revolute { angle, .. } => {
                 pos(&mut eqs);

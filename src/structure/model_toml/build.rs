@@ -81,6 +81,7 @@ impl JointType {
             Self::Clamp {} => JointKind::Clamp,
             Self::Spherical {} => JointKind::Spherical,
             Self::Universal {} => JointKind::Universal,
+            Self::ConstantVelocity {} => JointKind::ConstantVelocity,
             Self::Revolute {
                 stiffness_n_m_per_rad,
                 damping_n_m_s_per_rad,

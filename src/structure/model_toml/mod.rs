@@ -415,6 +415,8 @@ pub enum JointType {
     Spherical {},
     /// Two hinges (A's about axis 1, B's about axis 2).
     Universal {},
+    /// Homokinetic joint: points coincide, bend free, no twist about axis 3.
+    ConstantVelocity {},
 }
 
 /// A damper law: `{ law = "linear", c }`, `{ law = "power", c, n, v_eps }`,
