@@ -26,6 +26,17 @@ fn joint(kind_and_fields: &str) -> String {
     format!("[[joint]]\nname = \"j\"\nnode_b = \"n\"\n{kind_and_fields}\n")
 }
 
+/// The constant-velocity joint is a TOML joint type of its own.
+#[test]
+fn constant_velocity_joint_parses() {
+    let m = ModelFile::parse(
+        &format!("{BASE}{}", joint("type = \"constant_velocity\"")),
+        "m.toml",
+    )
+    .unwrap();
+    assert_eq!(m.joint[0].kind, JointType::ConstantVelocity {});
+}
+
 /// Each `type`, `kind` and `law` parses into its variant with its defaults.
 #[test]
 fn tagged_tables_parse_into_their_variants() {
