@@ -3,7 +3,7 @@
 //! one azimuth step and one revolution (72 steps), from a warmed-up periodic state.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use hhc::aero::airfoil::by_name;
+use hhc::aero::c81::by_name;
 use hhc::aero::rotor::RotorSim;
 use hhc::model::rotor::RotorModel;
 

@@ -1,7 +1,7 @@
 //! Isolated rigid rotor: blade-element momentum closed form, hover symmetry, power balance,
 //! forward flight with the finite-state inflow models, bad input.
 
-use hhc::aero::airfoil::by_name;
+use hhc::aero::c81::by_name;
 use hhc::aero::inflow::glauert_inflow;
 use hhc::aero::isolated::run;
 use hhc::aero::rotor::RotorSim;

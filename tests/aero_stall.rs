@@ -3,7 +3,7 @@
 //! moment stall above the static stall angle, the deep-stall peak lift against a measured NACA 0012
 //! loop (NASA TM-84245), bad inputs are errors.
 
-use hhc::aero::airfoil::by_name;
+use hhc::aero::c81::by_name;
 use hhc::aero::stall::{self, oscillate, theodorsen, OneraConstants, OneraInput, OneraParams};
 use hhc::aero::verify::{onera_attached_response, onera_pitch_quarter, theodorsen_pitch_quarter};
 use std::sync::Arc;

@@ -4,8 +4,9 @@
 //!
 //! Regenerate the built-in files with `HHC_REGEN_AIRFOILS=1 cargo test --test aero_tables`.
 
-use hhc::aero::airfoil::{builtin_characteristics, by_name, synthesize, AirfoilTable, Table2};
+use hhc::aero::airfoil::{builtin_characteristics, synthesize, AirfoilTable, Table2};
 use hhc::aero::c81;
+use hhc::aero::c81::by_name;
 use std::path::Path;
 
 fn data(name: &str) -> std::path::PathBuf {

@@ -1,5 +1,5 @@
 //! The library's top-level modules form a layered, acyclic graph (docs/architecture.md, "Layers"),
-//! and so do the modules one level below them (with the listed exceptions).
+//! and so do the modules one level below them.
 //!
 //! The test reads every `src/**/*.rs` of the library (not `src/main.rs` or `src/cli/`, which belong
 //! to the binary), collects the top-level module each file names through `crate::X` (including
@@ -375,29 +375,14 @@ fn no_cycles_between_top_level_modules() {
     );
 }
 
-/// Cycles between second-level modules that are known and not yet broken, each with its reason.
-/// The test fails on any other cycle, and on a listed one that no longer exists (so that the list
-/// stays true).
-const KNOWN_CHILD_CYCLES: &[(&str, &str)] = &[
-    (
-        "aero::airfoil -> aero::c81 -> aero::airfoil",
-        "the table type and its file reader: c81 parses into airfoil::AirfoilTable, and airfoil's \
-         name resolver (by_name, resolve_in) reads C81 files",
-    ),
-    (
-        "model::parts -> model::rotor -> model::parts",
-        "RotorModel's fields are the parts' types, while its loading and parts accessors \
-         (RotorModel::load, parts, resolve_paths) are written in parts.rs",
-    ),
-];
-
-/// No cycles between the modules one level down either (inside `aero`, `structure`, `hhc`, ...),
-/// apart from [`KNOWN_CHILD_CYCLES`]. Broken so far: `aero::rotor` ran the free wake whose
-/// coupling takes `aero::rotor`'s result types (the driver choice now lives above both, in
-/// `aero::isolated`); `structure::assembly` and the elements (the element outputs moved to
-/// `structure::contrib`, the sparse matrices to `structure::sparse`); `rotor::build` and
-/// `rotor::swashplate` (`rotor::error`); `sweep::spec` and `sweep::cases` (the raw `[[axis]]`
-/// went to `cases`).
+/// No cycles between the modules one level down either (inside `aero`, `structure`, `hhc`, ...).
+/// Broken to get there: `aero::rotor` ran the free wake whose coupling takes `aero::rotor`'s
+/// result types (the driver choice now lives above both, in `aero::isolated`);
+/// `structure::assembly` and the elements (the element outputs moved to `structure::contrib`, the
+/// sparse matrices to `structure::sparse`); `rotor::build` and `rotor::swashplate`
+/// (`rotor::error`); `sweep::spec` and `sweep::cases` (the raw `[[axis]]` went to `cases`);
+/// `aero::airfoil` and `aero::c81` (the name resolver of the tables went to the reader);
+/// `model::parts` and `model::rotor` (the rotor file's loading went to `rotor`).
 #[test]
 fn no_cycles_between_second_level_modules() {
     let g = child_graph();
@@ -407,28 +392,16 @@ fn no_cycles_between_second_level_modules() {
         "the graph sees aero::wake::coupled's import of aero::rotor"
     );
     let cycles = find_cycles(&g);
-    let known: BTreeSet<&str> = KNOWN_CHILD_CYCLES.iter().map(|(c, _)| *c).collect();
     let mut msg = String::new();
-    let mut seen = BTreeSet::new();
     for c in &cycles {
-        let name = c.join(" -> ");
-        if known.contains(name.as_str()) {
-            seen.insert(name);
-            continue;
-        }
-        msg.push_str(&format!("cycle: {name}\n"));
+        msg.push_str(&format!("cycle: {}\n", c.join(" -> ")));
         for w in c.windows(2) {
             msg.push_str(&format!("    {}\n", describe(&g, &w[0], &w[1])));
         }
     }
     assert!(
-        msg.is_empty(),
+        cycles.is_empty(),
         "dependency cycles between second-level modules:\n{msg}"
-    );
-    let gone: Vec<&&str> = known.iter().filter(|k| !seen.contains(**k)).collect();
-    assert!(
-        gone.is_empty(),
-        "listed in KNOWN_CHILD_CYCLES but no longer a cycle (remove them): {gone:?}"
     );
 }
 

@@ -155,7 +155,7 @@ fn hover_thrust_against_the_rigid_free_wake_and_peters_he() {
     mr.aero.revolutions = 12;
     let rigid = hhc::aero::wake::coupled::run(
         &mr,
-        &hhc::aero::airfoil::by_name,
+        &hhc::aero::c81::by_name,
         Evaluator::Direct(hhc::compute::Backend::Cpu),
     )
     .unwrap();

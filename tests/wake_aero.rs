@@ -4,7 +4,7 @@
 
 mod common;
 
-use hhc::aero::airfoil::by_name;
+use hhc::aero::c81::by_name;
 use hhc::aero::wake::polar::{LinearPolar, TablePolar};
 use hhc::aero::wake::{bemt, verify, Evaluator, FreeWake};
 use hhc::model::rotor::{RotorModel, WakeNumerics, WakeOptions, WakePhysics, WakePolar};

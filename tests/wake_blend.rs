@@ -4,7 +4,7 @@
 
 mod common;
 
-use hhc::aero::airfoil::by_name;
+use hhc::aero::c81::by_name;
 use hhc::aero::wake::{verify, Evaluator, FreeWake, WakeError};
 use hhc::compute::Backend;
 use hhc::model::rotor::{RotorModel, WakeNumerics, WakeOptions, WakePhysics};

@@ -197,40 +197,6 @@ impl AirfoilTable {
     }
 }
 
-/// The built-in tables by name.
-pub const BUILTIN: [(&str, &str); 3] = [
-    ("NACA0012", include_str!("../../data/airfoils/naca0012.c81")),
-    ("SC1095", include_str!("../../data/airfoils/sc1095.c81")),
-    ("SC1094R8", include_str!("../../data/airfoils/sc1094r8.c81")),
-];
-
-/// The table `name`: a C81 file of that name in `dir` (a model's folder) when one exists, else a
-/// built-in table ([`by_name`]).
-pub fn resolve_in(dir: &std::path::Path, name: &str) -> Result<AirfoilTable, AeroError> {
-    let p = dir.join(name);
-    if p.exists() {
-        super::c81::read(&p)
-    } else {
-        by_name(name)
-    }
-}
-
-/// A built-in table by name (case-insensitive), or a C81 file when `name` is not built in.
-pub fn by_name(name: &str) -> Result<AirfoilTable, AeroError> {
-    if let Some((n, text)) = BUILTIN.iter().find(|(n, _)| n.eq_ignore_ascii_case(name)) {
-        return super::c81::parse(text, &format!("built-in table {n}"));
-    }
-    let p = std::path::Path::new(name);
-    if p.exists() {
-        return super::c81::read(p);
-    }
-    let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
-    Err(AeroError::Input(format!(
-        "airfoil '{name}': not a built-in table ({}) nor a C81 file",
-        names.join(", ")
-    )))
-}
-
 /// Published characteristics from which [`synthesize`] builds a table (all against Mach).
 #[derive(Debug, Clone)]
 pub struct Characteristics {

@@ -416,7 +416,7 @@ pub struct SpanAirfoils {
 
 impl SpanAirfoils {
     /// Tables of the airfoils named by `m.section`; `resolve` maps a name to its table (e.g.
-    /// [`crate::aero::airfoil::by_name`]). An unknown name is an input error naming the station.
+    /// [`crate::aero::c81::by_name`]). An unknown name is an input error naming the station.
     pub fn from_model(
         m: &RotorModel,
         resolve: &dyn Fn(&str) -> Result<AirfoilTable, AeroError>,
@@ -540,7 +540,7 @@ mod tests {
     /// m_ref y_s and the force's z_s part is c_n q c.
     #[test]
     fn loads_are_frame_indifferent_and_steady_onera_is_static() {
-        let table = Arc::new(crate::aero::airfoil::by_name("NACA0012").unwrap());
+        let table = Arc::new(crate::aero::c81::by_name("NACA0012").unwrap());
         let th = 6f64.to_radians();
         let x0 = Vector3::new(1.0, 0.0, 0.0);
         let z0 = Vector3::z();

@@ -21,7 +21,8 @@
 //!   own transfer function is 0.4 % and 0.6 deg off Theodorsen's at k = 0.1: an approximation of the model,
 //!   not numerics); the `_model` checks compare the time march with the model's analytic
 //!   transfer function, tightly (numerics).
-use super::airfoil::{by_name, AirfoilTable, Table2};
+use super::airfoil::{AirfoilTable, Table2};
+use super::c81::by_name;
 use super::inflow::{self, InflowInput, InflowKind, InflowParams};
 use super::stall::{first_harmonic, oscillate, theodorsen, OneraConstants, OneraParams};
 use crate::verify::{Case, Check};

@@ -1,7 +1,7 @@
 //! `hhc aero airfoil | oscillate | rotor`: stand-alone drivers of the aerodynamics module.
 
 use anyhow::Context;
-use hhc::aero::airfoil::by_name;
+use hhc::aero::c81::by_name;
 use hhc::aero::stall::{oscillate, OneraConstants, OneraParams};
 use hhc::aero::AeroError;
 use hhc::error::bad_input;
@@ -181,7 +181,7 @@ fn rotor(a: RotorArgs) -> anyhow::Result<i32> {
         .validate()
         .map_err(|e| bad_input(format!("{label}: {}", e.0)))?;
     let dir = a.model.parent().unwrap_or(std::path::Path::new("."));
-    let run = hhc::aero::isolated::run(&model, &|n: &str| hhc::aero::airfoil::resolve_in(dir, n))
+    let run = hhc::aero::isolated::run(&model, &|n: &str| hhc::aero::c81::resolve_in(dir, n))
         .map_err(ctx)
         .context("running the rotor")?;
     std::fs::create_dir_all(&a.out)

@@ -9,6 +9,8 @@
 pub mod condition;
 pub mod parts;
 pub mod rotor;
+#[cfg(test)]
+mod rotor_file_tests;
 pub mod wake_options;
 
 use crate::error::InputError;

@@ -546,6 +546,68 @@ impl AeroOptions {
     }
 }
 
+/// The embedded UH-60A rotor file (`data/uh60a.toml`).
+pub const UH60A_TOML: &str = include_str!("../../data/uh60a.toml");
+
+impl RotorModel {
+    /// The structural parts, when the file has a `[blade_structure]` table.
+    pub fn parts(&self) -> Option<super::parts::Parts<'_>> {
+        self.blade_structure
+            .as_ref()
+            .map(|blade| super::parts::Parts {
+                blade,
+                hinges: &self.hinges,
+                damper: self.lag_damper.as_ref(),
+                pitch_link: &self.pitch_link,
+                swashplate: &self.swashplate,
+                servos: &self.servos,
+                shaft: &self.shaft,
+                fuselage: self.fuselage.as_ref(),
+            })
+    }
+
+    /// The structural parts, or an input error (naming `label`) when the file has no
+    /// `[blade_structure]` table: the studies of the elastic rotor need them.
+    pub fn structural_parts(&self, label: &str) -> Result<super::parts::Parts<'_>, InputError> {
+        self.parts().ok_or_else(|| {
+            InputError(format!(
+                "{label}: rotor model: blade_structure: the table is missing (the rotor has no structural description)"
+            ))
+        })
+    }
+
+    /// Paths of the file taken relative to its folder `dir`: the fuselage's reduced-model
+    /// folder (`fuselage.dir`), when relative, becomes `dir/fuselage.dir`.
+    pub fn resolve_paths(&mut self, dir: &std::path::Path) {
+        if let Some(f) = &mut self.fuselage {
+            let p = std::path::Path::new(&f.dir);
+            if p.is_relative() && !dir.as_os_str().is_empty() {
+                f.dir = dir.join(p).display().to_string();
+            }
+        }
+    }
+
+    /// The embedded default `"uh60a"` or a rotor file at `name`, parsed and validated (a
+    /// `[fuselage]` folder is read relative to the file and checked).
+    pub fn load(name: &str) -> Result<Self, InputError> {
+        let m: Self = if name.eq_ignore_ascii_case("uh60a") {
+            super::parse_toml(UH60A_TOML, "built-in rotor uh60a (data/uh60a.toml)")?
+        } else {
+            let path = std::path::Path::new(name);
+            let mut m: Self = super::read_toml(path)?;
+            m.resolve_paths(path.parent().unwrap_or(std::path::Path::new("")));
+            m
+        };
+        m.validate()
+            .map_err(|e| InputError(format!("{name}: {}", e.0)))?;
+        if let Some(f) = &m.fuselage {
+            f.read()
+                .map_err(|e| InputError(format!("{name}: {}", e.0)))?;
+        }
+        Ok(m)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -206,7 +206,8 @@ pub fn write_rotor_run(run: &RotorRun, out: &std::path::Path) -> anyhow::Result<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::aero::airfoil::{by_name, Coeffs};
+    use crate::aero::airfoil::Coeffs;
+    use crate::aero::c81::by_name;
 
     #[test]
     fn nearest_azimuth_wraps_the_circle() {

@@ -272,7 +272,7 @@ impl AeroelasticRotor {
             super::wake_inflow::steps_per_wake_step(m, opts.dpsi_deg).map_err(input_error)?;
         }
         let inflow_p = InflowParams::new(kind.unwrap_or(InflowKind::Uniform))?;
-        let airfoils = SpanAirfoils::from_model(m, &crate::aero::airfoil::by_name)?;
+        let airfoils = SpanAirfoils::from_model(m, &crate::aero::c81::by_name)?;
         let models = be::section_models(&airfoils, m.aero.dynamic_stall)?;
         let rr = m.radius_m;
         let mut stations = Vec::with_capacity(m.blades);

@@ -141,11 +141,11 @@ fn parts_of(m: &RotorModel) -> Result<Parts<'_>, RotorError> {
 /// Every `[[section]]` airfoil must be a built-in table or an existing C81 file.
 fn check_airfoils(m: &RotorModel) -> Result<(), RotorError> {
     for (k, s) in m.section.iter().enumerate() {
-        let known = crate::aero::airfoil::BUILTIN
+        let known = crate::aero::c81::BUILTIN
             .iter()
             .any(|(n, _)| n.eq_ignore_ascii_case(&s.airfoil));
         if !known && !std::path::Path::new(&s.airfoil).exists() {
-            let names: Vec<&str> = crate::aero::airfoil::BUILTIN.iter().map(|x| x.0).collect();
+            let names: Vec<&str> = crate::aero::c81::BUILTIN.iter().map(|x| x.0).collect();
             return Err(RotorError::Input(InputError(format!(
                 "rotor model: section[{k}].airfoil: '{}' is not a built-in table ({}) nor a C81 file",
                 s.airfoil,

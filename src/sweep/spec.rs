@@ -13,7 +13,7 @@ use toml::{Spanned, Value};
 
 /// Models compiled into the binary, usable as `model = "NAME"` without a file.
 pub const EMBEDDED_MODELS: &[(&str, &str)] = &[
-    ("uh60a", crate::model::parts::UH60A_TOML),
+    ("uh60a", crate::model::rotor::UH60A_TOML),
     (
         "uh60a_hover",
         include_str!("../../sweeps/examples/uh60a_hover.toml"),

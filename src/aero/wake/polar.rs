@@ -42,7 +42,7 @@ pub struct TablePolar {
 
 impl TablePolar {
     /// Tables of the airfoils named by `m.section`; `resolve` maps a name to its table (e.g.
-    /// [`crate::aero::airfoil::by_name`]).
+    /// [`crate::aero::c81::by_name`]).
     pub fn from_model(
         m: &RotorModel,
         resolve: &dyn Fn(&str) -> Result<AirfoilTable, AeroError>,
@@ -166,10 +166,10 @@ mod tests {
             airfoil = "NACA0012"
         "#;
         let m: RotorModel = crate::model::parse_toml(text, "t").unwrap();
-        let p = TablePolar::from_model(&m, &crate::aero::airfoil::by_name).unwrap();
+        let p = TablePolar::from_model(&m, &crate::aero::c81::by_name).unwrap();
         assert_eq!(p.names(), vec!["SC1095", "NACA0012"]);
-        let sc = crate::aero::airfoil::by_name("SC1095").unwrap();
-        let n12 = crate::aero::airfoil::by_name("NACA0012").unwrap();
+        let sc = crate::aero::c81::by_name("SC1095").unwrap();
+        let n12 = crate::aero::c81::by_name("NACA0012").unwrap();
         let cases = [
             (0.3, &sc, "SC1095"),
             (0.59, &sc, "SC1095"),
@@ -188,7 +188,7 @@ mod tests {
         assert!(p.cl(0.8, f64::NAN, 0.3).is_nan());
         let bad = TablePolar::from_model(
             &crate::model::parse_toml::<RotorModel>(&text.replace("SC1095", "NOPE"), "t").unwrap(),
-            &crate::aero::airfoil::by_name,
+            &crate::aero::c81::by_name,
         )
         .unwrap_err();
         assert!(bad.to_string().contains("section[0].airfoil"), "{bad}");

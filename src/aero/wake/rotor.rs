@@ -160,10 +160,10 @@ pub struct FreeWake {
 
 impl FreeWake {
     /// A wake with only the blade nodes (impulsive start), with the polar of `opts.polar`; airfoil
-    /// names of the table polar are resolved by [`crate::aero::airfoil::by_name`] (built-in name
+    /// names of the table polar are resolved by [`crate::aero::c81::by_name`] (built-in name
     /// or C81 path relative to the working directory).
     pub fn new(model: &RotorModel, opts: &WakeOptions, eval: Evaluator) -> Result<Self, WakeError> {
-        Self::with_resolver(model, opts, eval, &crate::aero::airfoil::by_name)
+        Self::with_resolver(model, opts, eval, &crate::aero::c81::by_name)
     }
 
     /// As [`FreeWake::new`], with `resolve` mapping the sections' airfoil names to tables.

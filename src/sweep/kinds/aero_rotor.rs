@@ -54,7 +54,7 @@ impl Study for AeroRotor {
     fn run(&self, case: &CaseInput, out: &Path, _ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
         let m = prepare(case)?;
         let run = crate::aero::isolated::run(&m, &|n: &str| {
-            crate::aero::airfoil::resolve_in(case.base_dir, n)
+            crate::aero::c81::resolve_in(case.base_dir, n)
         })
         .map_err(|e| match e {
             AeroError::Input(msg) => crate::error::bad_input(format!("{}: {msg}", case.label)),
