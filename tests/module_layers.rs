@@ -342,6 +342,21 @@ fn describe(
     format!("{from} -> {to} ({})", files.join(", "))
 }
 
+/// Every cycle with the files behind each of its imports.
+fn cycle_report(
+    g: &BTreeMap<String, BTreeMap<String, BTreeSet<String>>>,
+    cycles: &[Vec<String>],
+) -> String {
+    let mut msg = String::new();
+    for c in cycles {
+        msg.push_str(&format!("cycle: {}\n", c.join(" -> ")));
+        for w in c.windows(2) {
+            msg.push_str(&format!("    {}\n", describe(g, &w[0], &w[1])));
+        }
+    }
+    msg
+}
+
 #[test]
 fn every_library_module_has_a_layer() {
     let lib = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/lib.rs"))
@@ -362,13 +377,7 @@ fn every_library_module_has_a_layer() {
 fn no_cycles_between_top_level_modules() {
     let g = graph();
     let cycles = find_cycles(&g);
-    let mut msg = String::new();
-    for c in &cycles {
-        msg.push_str(&format!("cycle: {}\n", c.join(" -> ")));
-        for w in c.windows(2) {
-            msg.push_str(&format!("    {}\n", describe(&g, &w[0], &w[1])));
-        }
-    }
+    let msg = cycle_report(&g, &cycles);
     assert!(
         cycles.is_empty(),
         "dependency cycles between modules:\n{msg}"
@@ -392,13 +401,7 @@ fn no_cycles_between_second_level_modules() {
         "the graph sees aero::wake::coupled's import of aero::rotor"
     );
     let cycles = find_cycles(&g);
-    let mut msg = String::new();
-    for c in &cycles {
-        msg.push_str(&format!("cycle: {}\n", c.join(" -> ")));
-        for w in c.windows(2) {
-            msg.push_str(&format!("    {}\n", describe(&g, &w[0], &w[1])));
-        }
-    }
+    let msg = cycle_report(&g, &cycles);
     assert!(
         cycles.is_empty(),
         "dependency cycles between second-level modules:\n{msg}"

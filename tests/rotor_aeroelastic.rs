@@ -219,6 +219,31 @@ fn lag_mode_without_hinge_damping_decays_at_the_dampers_rate() {
     );
 }
 
+/// The coarse blade at the c8513 strokes (theta0 15.5, theta1c 2.1, theta1s -1.2 deg), marched
+/// by `run_rotor` (the cyclic ramped on over a first revolution) at `dpsi_deg`: `settle_revs`
+/// revolutions, then `revs` recorded ones. Returns the model and the run.
+fn c8513_run(
+    dpsi_deg: f64,
+    settle_revs: usize,
+    revs: usize,
+) -> (RotorModel, hhc::rotor::history::RunHistory) {
+    use hhc::rotor::history::{run_rotor, RunSpec};
+    use hhc::rotor::swashplate::SwashplateKinematics;
+    let mut m = RotorModel::load("uh60a").unwrap();
+    m.blade_structure.as_mut().unwrap().elements = 3;
+    let c = Condition::load("c8513").unwrap();
+    let kin = SwashplateKinematics::from_model(&m).unwrap();
+    let spec = RunSpec {
+        u0_m: kin.servo_strokes([15.5, 2.1, -1.2].map(f64::to_radians)),
+        dpsi_deg,
+        settle_revs,
+        revs,
+        command: None,
+    };
+    let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
+    (m, run)
+}
+
 /// Step halving in forward flight: the c8513 strokes (theta0 15.5, theta1c 2.1, theta1s -1.2
 /// deg) on the coarse blade with the embedded aerodynamics (Peters-He, ONERA), settled 6
 /// revolutions at 4, 2 and 1 deg azimuth steps. The N/rev hub loads HHC acts on (fz, mx, my as
@@ -231,22 +256,8 @@ fn lag_mode_without_hinge_damping_decays_at_the_dampers_rate() {
 /// stall states held over a step first order).
 #[test]
 fn forward_flight_nrev_hub_loads_converge_as_the_step_is_halved() {
-    use hhc::rotor::history::{run_rotor, RunSpec};
-    use hhc::rotor::swashplate::SwashplateKinematics;
-    let mut m = RotorModel::load("uh60a").unwrap();
-    m.blade_structure.as_mut().unwrap().elements = 3;
-    let c = Condition::load("c8513").unwrap();
-    let kin = SwashplateKinematics::from_model(&m).unwrap();
-    let u0 = kin.servo_strokes([15.5, 2.1, -1.2].map(f64::to_radians));
     let nrev = |dpsi_deg: f64| -> Vec<(f64, f64)> {
-        let spec = RunSpec {
-            u0_m: u0,
-            dpsi_deg,
-            settle_revs: 6,
-            revs: 1,
-            command: None,
-        };
-        let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
+        let (m, run) = c8513_run(dpsi_deg, 6, 1);
         let rev = run.last_revolution();
         [2, 3, 4]
             .iter()
@@ -298,30 +309,17 @@ fn forward_flight_nrev_hub_loads_converge_as_the_step_is_halved() {
 #[test]
 fn identical_blades_put_only_multiples_of_n_per_rev_into_the_hub_loads() {
     use hhc::rotor::run::Revolution;
-    use hhc::rotor::swashplate::SwashplateKinematics;
-    let mut m = RotorModel::load("uh60a").unwrap();
-    m.blade_structure.as_mut().unwrap().elements = 3;
-    let c = Condition::load("c8513").unwrap();
-    let kin = SwashplateKinematics::from_model(&m).unwrap();
-    let u0 = kin.servo_strokes([15.5, 2.1, -1.2].map(f64::to_radians));
-    let u_start = kin.servo_strokes([15.5f64.to_radians(), 0.0, 0.0]);
     let revs = 30;
-    let opts = AeroelasticOptions {
-        dpsi_deg: 3.0,
-        ..Default::default()
-    };
-    let mut r = AeroelasticRotor::new(&m, &flight_of(&m, &c), u_start, opts).unwrap();
-    let n = r.steps_per_rev();
-    r.revolution(&mut |i| {
-        let w = 0.5 * (1.0 - (PI * (i + 1) as f64 / n as f64).cos());
-        [0, 1, 2].map(|j| u_start[j] + w * (u0[j] - u_start[j]))
-    })
-    .unwrap();
-    let mut revs_run: Vec<Revolution> = Vec::new();
-    for _ in 0..revs {
-        revs_run.push(r.revolution(&mut |_| u0).unwrap());
-    }
-    let (prev, rev) = (&revs_run[revs - 2], &revs_run[revs - 1]);
+    let (m, run) = c8513_run(3.0, revs - 2, 2);
+    let n = run.steps_per_rev;
+    let (prev, rev) = (
+        Revolution {
+            steps: run.steps.steps[..n].to_vec(),
+        },
+        Revolution {
+            steps: run.steps.steps[n..].to_vec(),
+        },
+    );
     let nb = m.blades;
     let n_max = 2 * nb + 1;
     // the slow drift of the settling state (the change of the revolution means) removed as a
