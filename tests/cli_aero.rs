@@ -1,15 +1,10 @@
 //! `hhc aero ...` through the binary: good runs, and bad input that exits 2 with a message
 //! naming the field, leaving no output file.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
+use common::hhc;
 
-fn hhc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .output()
-        .expect("run hhc")
-}
+use std::path::Path;
 
 fn err(o: &std::process::Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

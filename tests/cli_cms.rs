@@ -1,14 +1,9 @@
 //! `hhc cms boxbeam | modes | reduce` end to end on a small mesh, and bad input (exit 2).
 
-use std::path::Path;
-use std::process::Command;
+mod common;
+use common::hhc;
 
-fn hhc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .output()
-        .expect("run hhc")
-}
+use std::path::Path;
 
 fn freqs(p: &Path) -> Vec<f64> {
     std::fs::read_to_string(p)

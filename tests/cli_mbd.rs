@@ -1,14 +1,8 @@
 //! `hhc mbd` through the binary: modes of the rotating-beam example against Wright et al. (1982),
 //! a time run writing its CSV, and bad input that exits 2 naming the field.
 
-use std::process::Command;
-
-fn hhc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .output()
-        .expect("run hhc")
-}
+mod common;
+use common::hhc;
 
 /// The example model spins the uniform beam at lambda = 8: flap frequencies 9.2568, 29.9954,
 /// 70.2930 rad/s within 0.2 %, labelled `flap`, per rev = omega / 8.

@@ -2,16 +2,10 @@
 //! branches named, flap1 on the rigid-blade nu_beta), and bad rotor files that exit 2 naming the
 //! table and key with nothing written.
 
-use std::process::Command;
+mod common;
+use common::hhc;
 
 const UH60A: &str = include_str!("../data/uh60a.toml");
-
-fn hhc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .output()
-        .expect("run hhc")
-}
 
 /// At the nominal speed the elastic UH-60A blade's flap1 (the hinge mode) is within 0.5 % of the
 /// table's rigid-blade nu_beta = 1.0353/rev (the elastic blade's flap bending lowers it a little);

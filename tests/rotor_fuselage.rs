@@ -10,6 +10,9 @@
 //! reduced-model folder like `hhc cms reduce` writes. Coarse blades (3 elements of order 4,
 //! uniform inflow, 4 deg steps) as in `tests/rotor_aeroelastic.rs`.
 
+mod common;
+use common::hhc;
+
 use hhc::model::condition::Condition;
 use hhc::model::parts::Fuselage;
 use hhc::model::rotor::RotorModel;
@@ -19,7 +22,6 @@ use hhc::rotor::study::{cold_start_servo, flight_of};
 use hhc::rotor::RotorStructure;
 use nalgebra::DMatrix;
 use std::path::Path;
-use std::process::Command;
 
 const UH60A: &str = include_str!("../data/uh60a.toml");
 /// Shaft base: 1 m below the hub centre (under the servos and the scissors).
@@ -267,13 +269,6 @@ fn mounted_rotor_bounces_at_sqrt_k_over_total_mass() {
         modes[1].frequency_hz, modes[2].frequency_hz
     );
     assert!((f / expect - 1.0).abs() < 1e-3, "{f} vs {expect}");
-}
-
-fn hhc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .output()
-        .expect("run hhc")
 }
 
 /// A missing reduced-model folder, a rotor node beyond the boundary nodes and a reduction too

@@ -232,18 +232,6 @@ pub fn alpha_grid() -> Vec<f64> {
     a
 }
 
-fn lerp_table(t: &[(f64, f64)], m: f64) -> f64 {
-    let k = t.partition_point(|p| p.0 <= m);
-    if k == 0 {
-        return t[0].1;
-    }
-    if k == t.len() {
-        return t[t.len() - 1].1;
-    }
-    let (a, b) = (t[k - 1], t[k]);
-    a.1 + (m - a.0) / (b.0 - a.0) * (b.1 - a.1)
-}
-
 /// Coefficients of the synthetic model at (alpha deg, Mach); see `data/airfoils/README.md`.
 pub fn synthetic_point(ch: &Characteristics, alpha_deg: f64, mach: f64) -> Coeffs {
     // Compressibility: Prandtl-Glauert slope up to M = 0.7, then held (shock-induced loss of
@@ -253,8 +241,8 @@ pub fn synthetic_point(ch: &Characteristics, alpha_deg: f64, mach: f64) -> Coeff
     let a = ch.a0_per_rad / beta;
     let al = alpha_deg.to_radians();
     let a0 = ch.alpha0_deg.to_radians();
-    let clmax = lerp_table(ch.clmax, mach);
-    let clmin = lerp_table(ch.clmin, mach);
+    let clmax = crate::model::table_lerp(ch.clmax, mach);
+    let clmin = crate::model::table_lerp(ch.clmin, mach);
     // Flat-plate coefficients for separated and reverse flow (Hoerner; Leishman ch. 7).
     let cn_fp = 2.0 * al.sin();
     let cl_fp = cn_fp * al.cos();

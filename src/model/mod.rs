@@ -16,6 +16,27 @@ pub mod wake_options;
 use crate::error::InputError;
 use std::path::Path;
 
+/// Linear interpolation of the table `pts` (`(x, y)`, x increasing) at `x`, held constant beyond
+/// its ends (0 for an empty table): the lookup of the input files' tables (twist, Mach
+/// characteristics, spanwise samples).
+pub fn table_lerp(pts: &[(f64, f64)], x: f64) -> f64 {
+    match pts {
+        [] => 0.0,
+        [(_, y)] => *y,
+        [first, .., last] => {
+            if x <= first.0 {
+                return first.1;
+            }
+            if x >= last.0 {
+                return last.1;
+            }
+            let k = pts.partition_point(|q| q.0 <= x) - 1;
+            let f = (x - pts[k].0) / (pts[k + 1].0 - pts[k].0);
+            pts[k].1 + f * (pts[k + 1].1 - pts[k].1)
+        }
+    }
+}
+
 /// A unit variant of a settings enum from its file name (`"lamb-oseen"`, `"pc2b"`); `what` names
 /// the setting in the error, which lists the accepted names.
 pub fn parse_name<T: serde::de::DeserializeOwned>(what: &str, s: &str) -> Result<T, InputError> {

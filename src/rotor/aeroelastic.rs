@@ -101,7 +101,9 @@ pub const STROKE_INCREMENTS: usize = 8;
 /// Settings of the coupled march.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AeroelasticOptions {
-    /// Azimuth step (deg) [2].
+    /// Azimuth step (deg) [2]. A step that divides 360 / N keeps the discrete blades identical; at
+    /// others (4 deg with 4 blades: 22.5 steps between blades) the blades sample their revolution
+    /// at different phases, and a 6/rev hub force of 2.6e-5 of the 4/rev appears (docs/rotor.md).
     pub dpsi_deg: f64,
     /// Generalized-alpha spectral radius at infinity [0.8]: some numerical damping of the
     /// stiff pitch-link / axial modes.
@@ -266,12 +268,14 @@ impl AeroelasticRotor {
         let dpsi = 2.0 * PI / steps_per_rev as f64;
         let mut integ = Integrator::new(opts.rho_inf, dpsi / omega).map_err(RotorError::from)?;
         integ.p.tol = opts.newton_tol;
-        let kind = inflow_kind(m).map_err(input_error)?;
-        if kind.is_none() {
-            // refuse bad free-wake input before the statics of the start
-            super::wake_inflow::steps_per_wake_step(m, opts.dpsi_deg).map_err(input_error)?;
-        }
-        let inflow_p = InflowParams::new(kind.unwrap_or(InflowKind::Uniform))?;
+        // the inflow: finite-state parameters, or the free wake's rotor steps per wake step
+        // (its options refused here, before the statics of the start, if bad)
+        let finite =
+            match inflow_kind(m).map_err(input_error)? {
+                Some(k) => Ok(InflowParams::new(k)?),
+                None => Err(super::wake_inflow::steps_per_wake_step(m, opts.dpsi_deg)
+                    .map_err(input_error)?),
+            };
         let airfoils = SpanAirfoils::from_model(m, &crate::aero::c81::by_name)?;
         let models = be::section_models(&airfoils, m.aero.dynamic_stall)?;
         let rr = m.radius_m;
@@ -300,11 +304,9 @@ impl AeroelasticRotor {
                         min_unsteady_speed_m_s: 0.1 * m.tip_speed_m_s(),
                     }),
                     state: SectionState::default(),
-                    shapes: if kind.is_some() {
-                        inflow_p.shapes(r / rr)
-                    } else {
-                        Vec::new()
-                    },
+                    shapes: finite
+                        .as_ref()
+                        .map_or_else(|_| Vec::new(), |p| p.shapes(r / rr)),
                 });
             }
             stations.push(v);
@@ -315,15 +317,35 @@ impl AeroelasticRotor {
             mu: v_inf_h.x.hypot(v_inf_h.y) / vt,
             lambda_c: -v_inf_h.z / vt,
         };
-        let inflow_s = inflow::init(&inflow_p, &flow_in, None)?;
-        rotor.set_servo_strokes(0.0, servo_m, 0.0, servo_m);
-        let mut me = Self {
+        settle(&mut rotor, &integ, servo_m)?;
+        let inflow = match finite {
+            Ok(p) => {
+                let st = inflow::init(&p, &flow_in, None)?;
+                Inflow::Finite(p, st, flow_in)
+            }
+            Err(every) => {
+                // the wake starts from the lifting line of the settled (in-vacuo) blades
+                let refs = stations
+                    .iter()
+                    .map(|b| {
+                        b.iter()
+                            .map(|st| StationRef {
+                                point: st.point,
+                                r_over_r: st.r_over_r,
+                                chord_m: st.params.chord_m,
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let w = WakeInflow::new(m, every, &rotor.system, &rotor.blades, refs)?;
+                Inflow::Wake(Box::new(w))
+            }
+        };
+        Ok(Self {
             rotor,
             integ,
             stations,
-            // with the free wake a placeholder until the wake is built on the settled blades
-            // below (the in-vacuo statics of the start use no inflow)
-            inflow: Inflow::Finite(inflow_p, inflow_s, flow_in),
+            inflow,
             v_inf_h,
             rho: m.atmosphere.density_kg_m3,
             radius_m: rr,
@@ -335,51 +357,10 @@ impl AeroelasticRotor {
             step: 0,
             newton_iterations: 0,
             servo_m,
-            ramp_steps: 0,
+            ramp_steps: steps_per_rev,
             records: Vec::new(),
             aero_power_w: 0.0,
-        };
-        me.settle()?;
-        if kind.is_none() {
-            // the wake starts from the lifting line of the settled (in-vacuo) blades
-            let refs = me
-                .stations
-                .iter()
-                .map(|b| {
-                    b.iter()
-                        .map(|st| StationRef {
-                            point: st.point,
-                            r_over_r: st.r_over_r,
-                            chord_m: st.params.chord_m,
-                        })
-                        .collect()
-                })
-                .collect();
-            let w = WakeInflow::new(m, opts.dpsi_deg, &me.rotor.system, &me.rotor.blades, refs)?;
-            me.inflow = Inflow::Wake(Box::new(w));
-        }
-        Ok(me)
-    }
-
-    /// Start: steady-spin statics in vacuo at the given strokes (continuation in
-    /// [`STROKE_INCREMENTS`] stroke increments: Newton from the reference configuration does not
-    /// reach large collectives in one solve) and the integrator's consistent start; the
-    /// aerodynamic loads then ramp on over the first revolution (the system's load factor from
-    /// 0 to 1), with the inflow starting from rest. (Steady-spin statics under the aerodynamic
-    /// loads, which would start a hover at its solution, fails on the UH-60A with a singular
-    /// tangent.)
-    fn settle(&mut self) -> Result<(), AeroelasticError> {
-        let u = self.servo_m;
-        for k in 1..=STROKE_INCREMENTS {
-            let f = k as f64 / STROKE_INCREMENTS as f64;
-            let uk = u.map(|x| f * x);
-            self.rotor.set_servo_strokes(0.0, uk, 0.0, uk);
-            self.rotor.solve_steady()?;
-        }
-        self.rotor.initialize(&self.integ)?;
-        self.rotor.system.load_factor = 0.0;
-        self.ramp_steps = self.steps_per_rev;
-        Ok(())
+        })
     }
 
     /// Steps per revolution.
@@ -514,12 +495,8 @@ impl AeroelasticRotor {
         if let Inflow::Wake(w) = &mut self.inflow {
             let RotorStructure { system, blades, .. } = &self.rotor;
             let lf = system.load_factor;
-            let sections: Vec<Vec<_>> = self
-                .records
-                .iter()
-                .map(|b| b.iter().map(|r| r.out).collect())
-                .collect();
-            w.after_step(self.step, system, blades, &sections, lf, h)?;
+            let records = &self.records;
+            w.after_step(self.step, system, blades, |b, i| records[b][i].out, lf, h)?;
         }
         Ok(())
     }
@@ -542,14 +519,6 @@ impl AeroelasticRotor {
         }
     }
 
-    /// The free wake driven by the blades (`None` without it).
-    pub fn free_wake(&self) -> Option<&crate::aero::wake::FreeWake> {
-        match &self.inflow {
-            Inflow::Wake(w) => Some(w.wake()),
-            Inflow::Finite(..) => None,
-        }
-    }
-
     /// Rotor speed (rad/s).
     pub fn omega_rad_s(&self) -> f64 {
         self.omega
@@ -559,6 +528,28 @@ impl AeroelasticRotor {
     pub fn radius_m(&self) -> f64 {
         self.radius_m
     }
+}
+
+/// Start: steady-spin statics in vacuo at the strokes `servo_m` (continuation in
+/// [`STROKE_INCREMENTS`] stroke increments: Newton from the reference configuration does not
+/// reach large collectives in one solve) and the integrator's consistent start; the aerodynamic
+/// loads then ramp on over the first revolution (the system's load factor from 0 to 1), with the
+/// inflow starting from rest. (Steady-spin statics under the aerodynamic loads, which would start
+/// a hover at its solution, fails on the UH-60A with a singular tangent.)
+fn settle(
+    rotor: &mut RotorStructure,
+    integ: &Integrator,
+    servo_m: [f64; 3],
+) -> Result<(), AeroelasticError> {
+    for k in 1..=STROKE_INCREMENTS {
+        let f = k as f64 / STROKE_INCREMENTS as f64;
+        let uk = servo_m.map(|x| f * x);
+        rotor.set_servo_strokes(0.0, uk, 0.0, uk);
+        rotor.solve_steady()?;
+    }
+    rotor.initialize(integ)?;
+    rotor.system.load_factor = 0.0;
+    Ok(())
 }
 
 /// What the section loads need besides the structure and the stations.

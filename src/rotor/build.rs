@@ -246,18 +246,7 @@ fn twist_fn(m: &RotorModel) -> impl Fn(f64) -> f64 + 'static {
         .iter()
         .map(|s| (s.r_over_r * m.radius_m, s.twist_deg.to_radians()))
         .collect();
-    move |r| {
-        let n = pts.len();
-        if r <= pts[0].0 {
-            return pts[0].1;
-        }
-        if r >= pts[n - 1].0 {
-            return pts[n - 1].1;
-        }
-        let k = pts.partition_point(|q| q.0 <= r) - 1;
-        let f = (r - pts[k].0) / (pts[k + 1].0 - pts[k].0);
-        pts[k].1 + f * (pts[k + 1].1 - pts[k].1)
-    }
+    move |r| crate::model::table_lerp(&pts, r)
 }
 
 /// Add the hub node with its body and the drive joint at `omega` (rad/s) from `base` (None:

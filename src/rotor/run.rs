@@ -90,25 +90,6 @@ impl Revolution {
     }
 }
 
-/// Linear interpolation of `y(x)` through points sorted by x (held outside).
-fn interp(pts: &[(f64, f64)], x: f64) -> f64 {
-    match pts.len() {
-        0 => 0.0,
-        1 => pts[0].1,
-        n => {
-            if x <= pts[0].0 {
-                return pts[0].1;
-            }
-            if x >= pts[n - 1].0 {
-                return pts[n - 1].1;
-            }
-            let k = pts.partition_point(|p| p.0 <= x) - 1;
-            let f = (x - pts[k].0) / (pts[k + 1].0 - pts[k].0);
-            pts[k].1 + f * (pts[k + 1].1 - pts[k].1)
-        }
-    }
-}
-
 impl AeroelasticRotor {
     /// The record of the current state (after a step).
     pub fn record(&self) -> StepRecord {
@@ -166,7 +147,7 @@ impl AeroelasticRotor {
             ],
             pitch_link_n: (0..blades).map(|k| r.pitch_link_force_n(k)).collect(),
             damper1: [df, ds],
-            m2cn: CN_STATIONS.map(|x| interp(&cn, x)),
+            m2cn: CN_STATIONS.map(|x| crate::model::table_lerp(&cn, x)),
             moments_nm: moments,
             power_w: [-hub[5] * omega, self.aero_power_w, damper_power],
         }

@@ -164,15 +164,15 @@ fn lifting_line(
 
 impl WakeInflow {
     /// The driven wake of `m` on the rotor `sys` (its present configuration gives the start's
-    /// lifting line), with the aerodynamic stations of each blade.
+    /// lifting line), stepped every `every` rotor steps ([`steps_per_wake_step`]), with the
+    /// aerodynamic stations of each blade.
     pub(super) fn new(
         m: &RotorModel,
-        dpsi_deg: f64,
+        every: usize,
         sys: &System,
         blades: &[BladeHandles],
         stations: Vec<Vec<StationRef>>,
     ) -> Result<Self, AeroError> {
-        let every = steps_per_wake_step(m, dpsi_deg)?;
         let backend = crate::compute::Backend::from_env()?;
         let eval = Evaluator::for_options(&m.wake, backend);
         let mut wake = FreeWake::new(m, &m.wake, eval).map_err(wake_err)?;
@@ -230,7 +230,7 @@ impl WakeInflow {
     }
 
     /// After rotor step number `step` (1-based count) has been accepted: on every `k`-th step,
-    /// shed the sections' circulation (their outputs `sections`, per blade and station; scaled by the load
+    /// shed the sections' circulation (`section(b, i)`: the output of station `i` of blade `b`; scaled by the load
     /// factor `lf`), step the wake with the deformed blades' lifting line and refresh the held
     /// induced velocities at the stations (module docs, steps 1-4). `hub` gives the wake's
     /// thrust and torque.
@@ -239,25 +239,26 @@ impl WakeInflow {
         step: usize,
         sys: &System,
         blades: &[BladeHandles],
-        sections: &[Vec<SectionOutput>],
+        section: impl Fn(usize, usize) -> SectionOutput,
         lf: f64,
         hub: [f64; 6],
     ) -> Result<(), AeroError> {
         if !step.is_multiple_of(self.every) {
             return Ok(());
         }
-        let colloc = self.wake.span.colloc_r.clone();
+        let colloc = &self.wake.span.colloc_r;
         let mut gamma = Vec::with_capacity(blades.len() * colloc.len());
-        for (st, out) in self.stations.iter().zip(sections) {
+        for (b, st) in self.stations.iter().enumerate() {
             let g: Vec<(f64, f64)> = st
                 .iter()
-                .zip(out)
-                .map(|(s, o)| {
+                .enumerate()
+                .map(|(i, s)| {
+                    let o = section(b, i);
                     let kj = 0.5 * o.flow.speed_m_s * s.chord_m * o.coeffs.cl * lf;
                     (s.r_over_r, kj)
                 })
                 .collect();
-            gamma.extend(colloc.iter().map(|&r| lerp_clamped(&g, r)));
+            gamma.extend(colloc.iter().map(|&r| crate::model::table_lerp(&g, r)));
         }
         let nodes = self.lifting_line(sys, blades);
         self.wake
@@ -289,29 +290,5 @@ impl WakeInflow {
             }
         }
         Ok(())
-    }
-
-    /// The wake (read only: outputs, tests).
-    pub(super) fn wake(&self) -> &FreeWake {
-        &self.wake
-    }
-}
-
-/// Linear interpolation of the samples `(x, y)` (increasing x) at `x`, constant beyond the ends.
-fn lerp_clamped(g: &[(f64, f64)], x: f64) -> f64 {
-    match g {
-        [] => 0.0,
-        [(_, y)] => *y,
-        _ => {
-            if x <= g[0].0 {
-                return g[0].1;
-            }
-            if x >= g[g.len() - 1].0 {
-                return g[g.len() - 1].1;
-            }
-            let i = g.partition_point(|p| p.0 < x).max(1);
-            let ((x0, y0), (x1, y1)) = (g[i - 1], g[i]);
-            y0 + (y1 - y0) * (x - x0) / (x1 - x0)
-        }
     }
 }

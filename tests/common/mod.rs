@@ -100,3 +100,11 @@ pub fn rigid_blade_moments(e: f64, radius_m: f64) -> (f64, f64) {
     }
     (s1, s2)
 }
+
+/// Run the `hhc` binary with `args` and capture its output.
+pub fn hhc(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_hhc"))
+        .args(args)
+        .output()
+        .expect("run hhc")
+}

@@ -126,9 +126,4 @@ impl FreeWake {
         }
         Ok(())
     }
-
-    /// Whether the blades are driven by a caller ([`FreeWake::start_driven`]).
-    pub fn is_driven(&self) -> bool {
-        self.driven
-    }
 }
