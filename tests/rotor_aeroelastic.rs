@@ -227,10 +227,22 @@ fn c8513_run(
     settle_revs: usize,
     revs: usize,
 ) -> (RotorModel, hhc::rotor::history::RunHistory) {
+    c8513_run_with(false, dpsi_deg, settle_revs, revs)
+}
+
+/// [`c8513_run`] with ONERA-EDLIN sections when `dynamic_stall` (the embedded model runs the
+/// static tables).
+fn c8513_run_with(
+    dynamic_stall: bool,
+    dpsi_deg: f64,
+    settle_revs: usize,
+    revs: usize,
+) -> (RotorModel, hhc::rotor::history::RunHistory) {
     use hhc::rotor::history::{run_rotor, RunSpec};
     use hhc::rotor::swashplate::SwashplateKinematics;
     let mut m = RotorModel::load("uh60a").unwrap();
     m.blade_structure.as_mut().unwrap().elements = 3;
+    m.aero.dynamic_stall = dynamic_stall;
     let c = Condition::load("c8513").unwrap();
     let kin = SwashplateKinematics::from_model(&m).unwrap();
     let spec = RunSpec {
@@ -245,7 +257,7 @@ fn c8513_run(
 }
 
 /// Step halving in forward flight: the c8513 strokes (theta0 15.5, theta1c 2.1, theta1s -1.2
-/// deg) on the coarse blade with the embedded aerodynamics (Peters-He, ONERA), settled 6
+/// deg) on the coarse blade with the embedded aerodynamics (Peters-He, static tables), settled 6
 /// revolutions at 4, 2 and 1 deg azimuth steps. The N/rev hub loads HHC acts on (fz, mx, my as
 /// cos/sin vectors of the last revolution), with the 1 deg run as the reference, must agree to
 /// 3 % at 2 deg (the full blade measured 0.9-1.4 %, docs/rotor.md), and the 4 deg error must be
@@ -291,7 +303,7 @@ fn forward_flight_nrev_hub_loads_converge_as_the_step_is_halved() {
 /// The N-bladed symmetry in its harmonic form (issue #15): identical blades in a periodic state
 /// put only harmonics 0, N, 2N, ... of the rotor speed into the fixed-frame hub loads. The c8513
 /// strokes (theta0 15.5, theta1c 2.1, theta1s -1.2 deg) on the coarse blade with the embedded
-/// aerodynamics (Peters-He, ONERA), the cyclic ramped on over a first revolution (as
+/// aerodynamics (Peters-He, static tables), the cyclic ramped on over a first revolution (as
 /// `rotor::history::run_rotor` does), then 30 revolutions; the last revolution's harmonics
 /// 1 .. 2N+1 of every hub component other than the multiples of N, the drift of the revolution
 /// means removed, are compared with the largest N/rev amplitude of fz, mx, my.
@@ -302,15 +314,46 @@ fn forward_flight_nrev_hub_loads_converge_as_the_step_is_halved() {
 /// - at 4 deg steps the blade spacing is 22.5 steps: blades 2 and 4 sample their revolution half
 ///   a step apart from 1 and 3, and a 6/rev fx of 0.034 N (2.6e-5) stays; at 3 deg (30 steps)
 ///   it is gone;
-/// - what is left is a 1/rev fz of 1.9e-3 N, **1.5e-6** of the N/rev, the same at 40
-///   revolutions and at the Newton tolerance 1e-11 (not the transient, not the iterations'
-///   remainder; not identified). The issue asks 1e-6: not reached. The test holds 1e-5, which
-///   both defects above exceed.
+/// - what is left is a 1/rev fz of 1.92e-3 N, **1.47e-6** of the N/rev; the issue asks 1e-6:
+///   not reached. The test holds 1e-5, which both defects above exceed. What is known of the
+///   rest (docs/rotor.md): it is an exactly periodic blade-to-blade difference (blade 3 against
+///   blade 1 at the same azimuth: lag 2.0e-8 rad, flap 7.7e-9 rad, pitch 1.6e-9 rad, pitch-link
+///   force 2.1e-4 N mean), identical to three digits at the Newton tolerance 1e-11, twice as
+///   large with uniform inflow, unchanged without the lag damper, with both swashplates still
+///   to 1e-22 m; its 1-3/rev part depends on how the rotor was started (a start at 12 deg
+///   collective changes it by up to 40 % at 50 revolutions while the 5-9/rev parts agree to a
+///   few per cent): a slow or neutral blade-asymmetric component, not identified.
 #[test]
 fn identical_blades_put_only_multiples_of_n_per_rev_into_the_hub_loads() {
-    use hhc::rotor::run::Revolution;
     let revs = 30;
     let (m, run) = c8513_run(3.0, revs - 2, 2);
+    let (worst, nrev) = largest_non_n_harmonic(&m, &run, revs);
+    assert!(worst < 1e-5 * nrev, "{worst:e} vs {nrev:e}");
+}
+
+/// The same symmetry with ONERA-EDLIN sections (`aero.dynamic_stall = true`; the embedded
+/// model runs the static tables): the stall states are per section and per blade, so a blade
+/// that kept a different state would show here. Measured: after 20 revolutions a 1/rev mz of
+/// 2.9e-2 N m (1.8e-5 of the N/rev) is still the start's transient; after 30 the largest is a
+/// 1/rev fz of 2.06e-3 N, 1.23e-6 of the N/rev 1666 N (static tables: 1.92e-3 N of 1305 N), the
+/// same floor as the static tables' (above).
+#[test]
+fn onera_sections_keep_the_blades_identical() {
+    let revs = 30;
+    let (m, run) = c8513_run_with(true, 3.0, revs - 2, 2);
+    let (worst, nrev) = largest_non_n_harmonic(&m, &run, revs);
+    assert!(worst < 1e-5 * nrev, "{worst:e} vs {nrev:e}");
+}
+
+/// The largest hub harmonic 1 .. 2N+1 that is not a multiple of N in the last of two recorded
+/// revolutions, with the drift of the revolution means removed as a linear trend, and the
+/// largest N/rev amplitude of fz, mx, my (N, N m).
+fn largest_non_n_harmonic(
+    m: &RotorModel,
+    run: &hhc::rotor::history::RunHistory,
+    revs: usize,
+) -> (f64, f64) {
+    use hhc::rotor::run::Revolution;
     let n = run.steps_per_rev;
     let (prev, rev) = (
         Revolution {
@@ -358,5 +401,5 @@ fn identical_blades_put_only_multiples_of_n_per_rev_into_the_hub_loads() {
         at.0, at.1, worst / nrev
     );
     assert!(nrev > 100.0, "the rotor carries N/rev loads: {nrev}");
-    assert!(worst < 1e-5 * nrev, "{worst:e} vs {nrev:e}");
+    (worst, nrev)
 }
