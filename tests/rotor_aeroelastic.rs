@@ -319,10 +319,11 @@ fn forward_flight_nrev_hub_loads_converge_as_the_step_is_halved() {
 ///   rest (docs/rotor.md): it is an exactly periodic blade-to-blade difference (blade 3 against
 ///   blade 1 at the same azimuth: lag 2.0e-8 rad, flap 7.7e-9 rad, pitch 1.6e-9 rad, pitch-link
 ///   force 2.1e-4 N mean), identical to three digits at the Newton tolerance 1e-11, twice as
-///   large with uniform inflow, unchanged without the lag damper, with both swashplates still
-///   to 1e-22 m; its 1-3/rev part depends on how the rotor was started (a start at 12 deg
-///   collective changes it by up to 40 % at 50 revolutions while the 5-9/rev parts agree to a
-///   few per cent): a slow or neutral blade-asymmetric component, not identified.
+///   large with uniform inflow, unchanged without the lag damper or with blade 3 turned 1e-10
+///   rad off, with both swashplates still to 1e-22 m; its 1-3/rev part depends on how the rotor
+///   was started (a start at 12 deg collective changes it by up to 40 % at 50 revolutions while
+///   the 5-9/rev parts agree to a few per cent): a slow or neutral blade-asymmetric component,
+///   not identified (the structure's tangent at the start has no soft direction).
 #[test]
 fn identical_blades_put_only_multiples_of_n_per_rev_into_the_hub_loads() {
     let revs = 30;
