@@ -114,45 +114,46 @@ fn main() -> anyhow::Result<()> {
     let mut blocks: Vec<(f64, f64, f64, f64, f64)> = Vec::new();
     let block = 4 * per_rev;
     let (mut ct_sum, mut ct_rev_sum, mut k) = (0.0, 0.0, 0.0);
-    let mut g_mean = vec![0.0; w.gamma_bound.len()];
-    let mut lam_mean = vec![0.0; w.samples.len()];
-    let mut fz_mean = vec![0.0; w.samples.len()];
+    let mut g_mean = vec![0.0; w.gamma_bound().len()];
+    let mut lam_mean = vec![0.0; w.samples().len()];
+    let mut fz_mean = vec![0.0; w.samples().len()];
     // Sheet geometry: window-mean (r/R, z/R) of every filament at ages 90, 180, 360 deg.
     let sheet_ages = [90.0, 180.0, 360.0];
     let mut sheet = vec![[(0.0, 0.0); 3]; w.trailers()];
     for i in 0..total {
         w.step()?;
-        ct_rev_sum += w.loads.ct;
+        ct_rev_sum += w.loads().ct;
         if (i + 1) % per_rev == 0 {
             ct_rev.push(ct_rev_sum / per_rev as f64);
             ct_rev_sum = 0.0;
         }
         if i >= n_settle {
             for (q, &a) in ages.iter().enumerate() {
-                if ((a / o.numerics.dpsi_deg).round() as usize) < w.lattice.count {
+                if ((a / o.numerics.dpsi_deg).round() as usize) < w.lattice().count {
                     let (r, z) = verify::tip_at(&w, a);
                     acc[q].0 += r;
                     acc[q].1 += z;
                 }
             }
-            ct_sum += w.loads.ct;
-            for (a, g) in g_mean.iter_mut().zip(&w.gamma_bound) {
+            ct_sum += w.loads().ct;
+            for (a, g) in g_mean.iter_mut().zip(w.gamma_bound()) {
                 *a += g;
             }
             for (q, &a) in sheet_ages.iter().enumerate() {
                 let j = (a / o.numerics.dpsi_deg).round() as usize;
-                if j < w.lattice.count {
+                if j < w.lattice().count {
                     for (mm, acc) in sheet.iter_mut().enumerate() {
-                        for bl in 0..w.model.blades {
-                            let p = w.lattice.pos[(bl * w.trailers() + mm) * w.lattice.n_age + j];
-                            let rr = (p[0] * p[0] + p[1] * p[1]).sqrt() / w.model.radius_m;
-                            acc[q].0 += rr / w.model.blades as f64;
-                            acc[q].1 += p[2] / w.model.radius_m / w.model.blades as f64;
+                        for bl in 0..w.model().blades {
+                            let p =
+                                w.lattice().pos[(bl * w.trailers() + mm) * w.lattice().n_age + j];
+                            let rr = (p[0] * p[0] + p[1] * p[1]).sqrt() / w.model().radius_m;
+                            acc[q].0 += rr / w.model().blades as f64;
+                            acc[q].1 += p[2] / w.model().radius_m / w.model().blades as f64;
                         }
                     }
                 }
             }
-            for (q, s) in w.samples.iter().enumerate() {
+            for (q, s) in w.samples().iter().enumerate() {
                 lam_mean[q] += s.lambda_i;
                 fz_mean[q] += s.fz_n_m;
             }
@@ -161,12 +162,12 @@ fn main() -> anyhow::Result<()> {
             if blocks.len() <= q {
                 blocks.push((0.0, 0.0, 0.0, 0.0, 0.0));
             }
-            let (r, z) = if ((360.0 / o.numerics.dpsi_deg).round() as usize) < w.lattice.count {
+            let (r, z) = if ((360.0 / o.numerics.dpsi_deg).round() as usize) < w.lattice().count {
                 verify::tip_at(&w, 360.0)
             } else {
                 (0.0, 0.0)
             };
-            let (r7, z7) = if ((720.0 / o.numerics.dpsi_deg).round() as usize) < w.lattice.count {
+            let (r7, z7) = if ((720.0 / o.numerics.dpsi_deg).round() as usize) < w.lattice().count {
                 verify::tip_at(&w, 720.0)
             } else {
                 (0.0, 0.0)
@@ -176,12 +177,12 @@ fn main() -> anyhow::Result<()> {
             bl.1 += z / block as f64;
             bl.2 += r7 / block as f64;
             bl.3 += z7 / block as f64;
-            bl.4 += w.loads.ct / block as f64;
+            bl.4 += w.loads().ct / block as f64;
         }
     }
     let ct = ct_sum / k;
-    let b = bemt::hover(&m, w.polar.as_ref());
-    let bt = bemt::hover_tip_loss(&m, w.polar.as_ref());
+    let b = bemt::hover(&m, w.polar());
+    let bt = bemt::hover_tip_loss(&m, w.polar());
     let sigma = m.solidity();
     let tw = landgrebe::linear_twist_deg(&m);
     println!("args: {}", args.join(" "));
@@ -199,7 +200,7 @@ fn main() -> anyhow::Result<()> {
         b.ct,
         ct / bt.ct,
         bt.ct,
-        w.clipped,
+        w.counters().clipped,
         t0.elapsed().as_secs_f64()
     );
     let mut line = String::new();
@@ -229,13 +230,13 @@ fn main() -> anyhow::Result<()> {
     let nt = w.trailers();
     let mut d = String::new();
     let mut j = per_rev;
-    while j < w.lattice.count {
+    while j < w.lattice().count {
         let (mut vz, mut r) = (0.0, 0.0);
         for bl in 0..m.blades {
             let f = bl * nt + nt - 1;
-            let kk = f * w.lattice.n_age + j;
-            vz += w.lattice.vel[kk][2] / m.blades as f64;
-            let p = w.lattice.pos[kk];
+            let kk = f * w.lattice().n_age + j;
+            vz += w.lattice().vel[kk][2] / m.blades as f64;
+            let p = w.lattice().pos[kk];
             r += (p[0] * p[0] + p[1] * p[1]).sqrt() / m.radius_m / m.blades as f64;
         }
         d += &format!(" {}rev: w/vh {:.2} r {:.3};", j / per_rev, vz / vh, r);
@@ -246,10 +247,11 @@ fn main() -> anyhow::Result<()> {
     let (mut dz, mut dr_, mut nd) = (0.0, 0.0, 0.0);
     for bl in 0..m.blades {
         let f = bl * nt + nt - 1;
-        let jmax = ((360.0 / o.numerics.dpsi_deg) as usize).min(w.lattice.count.saturating_sub(2));
+        let jmax =
+            ((360.0 / o.numerics.dpsi_deg) as usize).min(w.lattice().count.saturating_sub(2));
         for j in (90.0 / o.numerics.dpsi_deg) as usize..=jmax {
-            let d = w.tip_deficit(&w.lattice.pos, f, j);
-            let p = w.lattice.pos[f * w.lattice.n_age + j];
+            let d = w.tip_deficit(&w.lattice().pos, f, j);
+            let p = w.lattice().pos[f * w.lattice().n_age + j];
             let rr = (p[0] * p[0] + p[1] * p[1]).sqrt();
             dz += d[2];
             dr_ += (d[0] * p[0] + d[1] * p[1]) / rr;
@@ -262,38 +264,41 @@ fn main() -> anyhow::Result<()> {
         dz / nd / vh,
         dr_ / nd
     );
-    let np = w.span.panels();
+    let np = w.span().panels();
     println!(
         "gamma blade 1 (r/R: m^2/s):{}",
         (0..np)
-            .map(|k| format!(" {:.2}:{:.1}", w.span.colloc_r[k], w.gamma_bound[k]))
+            .map(|k| format!(" {:.2}:{:.1}", w.span().colloc_r[k], w.gamma_bound()[k]))
             .collect::<String>()
     );
-    let nb = w.model.blades;
+    let nb = w.model().blades;
     println!(
         "gamma, mean over the blades and the window (r/R: m^2/s):{}",
         (0..np)
             .map(|j| {
                 let g = (0..nb).map(|b| g_mean[b * np + j]).sum::<f64>() / (nb as f64 * k);
-                format!(" {:.2}:{:.1}", w.span.colloc_r[j], g)
+                format!(" {:.2}:{:.1}", w.span().colloc_r[j], g)
             })
             .collect::<String>()
     );
     // Inflow: window-mean lambda_i per panel against annular momentum from the run's own
     // loading, lambda_mom = sqrt(Nb fz / (4 pi rho r)) / (Omega R).
-    let (rho, vt) = (w.model.atmosphere.density_kg_m3, m.tip_speed_m_s());
+    let (rho, vt) = (w.model().atmosphere.density_kg_m3, m.tip_speed_m_s());
     let (mut lam_area, mut area) = (0.0, 0.0);
     let mut line = String::new();
     for j in 0..np {
         let lam = (0..nb).map(|b| lam_mean[b * np + j]).sum::<f64>() / (nb as f64 * k);
         let fz = (0..nb).map(|b| fz_mean[b * np + j]).sum::<f64>() / (nb as f64 * k);
-        let r = w.span.colloc_r[j] * m.radius_m;
+        let r = w.span().colloc_r[j] * m.radius_m;
         let lm = (nb as f64 * fz.max(0.0) / (4.0 * std::f64::consts::PI * rho * r)).sqrt() / vt;
-        let da =
-            2.0 * std::f64::consts::PI * r * (w.span.node_r[j + 1] - w.span.node_r[j]) * m.radius_m;
+        let da = 2.0
+            * std::f64::consts::PI
+            * r
+            * (w.span().node_r[j + 1] - w.span().node_r[j])
+            * m.radius_m;
         lam_area += lam * da;
         area += da;
-        line += &format!(" {:.2}:{:.4}/{:.4}", w.span.colloc_r[j], lam, lm);
+        line += &format!(" {:.2}:{:.4}/{:.4}", w.span().colloc_r[j], lam, lm);
     }
     for (q, &a) in sheet_ages.iter().enumerate() {
         println!(

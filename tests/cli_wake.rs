@@ -245,18 +245,18 @@ fn bench_reads_a_written_wake() {
     let (seg, pts) = hhc::aero::wake::vtp::read_wake(&path).unwrap();
     // The run's trailed segments (no bound vortex, no roll-up connectors).
     let mut own = Segments::with_capacity(seg.len());
-    let na = w.n_age;
-    for f in 0..w.lattice.n_fil {
-        for j in 0..w.lattice.count - 1 {
+    let na = w.n_age();
+    for f in 0..w.lattice().n_fil {
+        for j in 0..w.lattice().count - 1 {
             let g = w.trailed_gamma(f, j);
-            let (a, b) = (w.lattice.pos[f * na + j], w.lattice.pos[f * na + j + 1]);
+            let (a, b) = (w.lattice().pos[f * na + j], w.lattice().pos[f * na + j + 1]);
             if w.segment_active(f, j) && g != 0.0 && a != b {
                 own.push(a, b, g, w.core_radius(f, j));
             }
         }
     }
     assert_eq!(seg.len(), own.len());
-    assert_eq!(pts.len(), w.lattice.n_fil * w.lattice.count);
+    assert_eq!(pts.len(), w.lattice().n_fil * w.lattice().count);
     let mut probe = Points::default();
     for k in 0..50 {
         let i = k * pts.len() / 50;

@@ -102,15 +102,17 @@ fn driven_wake_retraces_the_rigid_wake() {
     opts.numerics.relax = 1.0;
     let mut a = FreeWake::new(&m, &opts, Evaluator::DirectF64).unwrap();
     let mut b = FreeWake::new(&m, &opts, Evaluator::DirectF64).unwrap();
-    let (nt, na) = (a.trailers(), a.n_age);
+    let (nt, na) = (a.trailers(), a.n_age());
     let roots = |w: &FreeWake| -> Vec<[f64; 3]> {
-        (0..m.blades * nt).map(|f| w.lattice.pos[f * na]).collect()
+        (0..m.blades * nt)
+            .map(|f| w.lattice().pos[f * na])
+            .collect()
     };
     b.start_driven(&roots(&a)).unwrap();
     let mut worst = 0.0f64;
     for _ in 0..24 {
-        let g = a.gamma_bound.clone();
-        let (t, q) = (a.loads.thrust_n, a.loads.torque_nm);
+        let g = a.gamma_bound().to_vec();
+        let (t, q) = (a.loads().thrust_n, a.loads().torque_nm);
         a.step().unwrap();
         let nodes = roots(&a);
         b.step_driven(&BladeDrive {
@@ -120,8 +122,8 @@ fn driven_wake_retraces_the_rigid_wake() {
             torque_nm: q,
         })
         .unwrap();
-        assert_eq!(a.lattice.count, b.lattice.count);
-        for (p, q) in a.lattice.pos.iter().zip(&b.lattice.pos) {
+        assert_eq!(a.lattice().count, b.lattice().count);
+        for (p, q) in a.lattice().pos.iter().zip(&b.lattice().pos) {
             for c in 0..3 {
                 worst = worst.max((p[c] - q[c]).abs());
             }

@@ -55,14 +55,14 @@ fn run(m: &RotorModel, opts: &WakeOptions, settle: f64, avg: f64) -> (f64, FreeW
 fn single_state_blend_satisfies_peters_he_hover_relation() {
     let m = rotor(0, 0);
     let (_, w) = run(&m, &wake(1.0, 6), 8.0, 1.0);
-    let ct = w.loads.ct;
-    let bl = w.blend.as_ref().expect("blend active");
+    let ct = w.loads().ct;
+    let bl = w.blend().expect("blend active");
     let lam = bl.lambda_mean();
     let expect = 0.75 * ct.sqrt();
     eprintln!("C_T {ct:.6}: lambda {lam:.6}, (3/4) sqrt(C_T) {expect:.6}");
     assert!(ct > 0.003 && ct < 0.01, "{ct}");
     assert!((lam - expect).abs() < 2e-3 * expect, "{lam} vs {expect}");
-    for s in &w.samples {
+    for s in w.samples() {
         assert!((s.lambda_i - lam).abs() < 1e-9, "{} vs {lam}", s.lambda_i);
     }
 }

@@ -51,7 +51,7 @@ fn hover_near_wake_matches_landgrebe() {
         let (a, b) = verify::tip_at(w, 90.0);
         r += a;
         z += b;
-        ct += w.loads.ct;
+        ct += w.loads().ct;
         k += 1.0;
     })
     .unwrap();
@@ -93,12 +93,12 @@ fn twenty_revolutions_at_2_5_deg_stay_bounded() {
     let s = w.run_revs(20.0, |_| {}).unwrap();
     assert_eq!(s.steps, 2880);
     let big_r = m.radius_m;
-    for p in &w.lattice.pos[..] {
+    for p in &w.lattice().pos[..] {
         assert!(p.iter().all(|c| c.is_finite()));
         assert!((p[0] * p[0] + p[1] * p[1]).sqrt() < 2.0 * big_r, "{p:?}");
         assert!(p[2] < 0.5 * big_r && p[2] > -3.0 * big_r, "{p:?}");
     }
-    eprintln!("C_T {:.5}, clipped {}", s.ct, w.clipped);
+    eprintln!("C_T {:.5}, clipped {}", s.ct, w.counters().clipped);
     assert!(s.ct > 0.0 && s.ct.is_finite());
 }
 
@@ -118,24 +118,25 @@ fn default_lifting_line_survives_blade_vortex_passage_at_2_5_deg() {
     opts.physics.polar = hhc::model::rotor::WakePolar::Table;
     opts.numerics.initial = hhc::model::rotor::WakeInitial::Impulsive;
     let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(Backend::Cpu)).unwrap();
-    let np = w.span.panels();
+    let np = w.span().panels();
     let mut worst_tv: f64 = 0.0;
     for step in 0..130 {
         w.step().unwrap_or_else(|e| panic!("step {step}: {e}"));
-        let g = &w.gamma_bound[..np];
+        let g = &w.gamma_bound()[..np];
         let var: f64 = g.windows(2).map(|p| (p[1] - p[0]).abs()).sum();
         let hi = g.iter().fold(0.0f64, |s, x| s.max(x.abs()));
         worst_tv = worst_tv.max(var / hi);
     }
     eprintln!(
         "C_T {:.5}, clipped {}, worst total variation / peak {worst_tv:.2}",
-        w.loads.ct, w.clipped
+        w.loads().ct,
+        w.counters().clipped
     );
-    assert_eq!(w.clipped, 0);
+    assert_eq!(w.counters().clipped, 0);
     assert!(
-        w.loads.ct > 0.004 && w.loads.ct < 0.009,
+        w.loads().ct > 0.004 && w.loads().ct < 0.009,
         "C_T {}",
-        w.loads.ct
+        w.loads().ct
     );
     // A single peak falling to zero at both ends gives 2; the passages drive the tip panels
     // negative (measured worst 3.7). The saw-tooth root of the undamped solve had 5.5 at the
@@ -148,7 +149,7 @@ fn tip_positions(backend: Backend) -> Vec<[f64; 3]> {
     let opts = common::wake_opts(4, 1.0, 15.0);
     let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(backend)).unwrap();
     w.run_revs(1.0, |_| {}).unwrap();
-    w.lattice.pos.clone()
+    w.lattice().pos.clone()
 }
 
 /// The GPU and CPU backends march the same wake to f32 accuracy: after one revolution (24 steps)
@@ -178,7 +179,7 @@ fn f32_and_f64_march_the_same_wake() {
     a.run_revs(1.0, |_| {}).unwrap();
     let b = tip_positions(Backend::Cpu);
     let worst = a
-        .lattice
+        .lattice()
         .pos
         .iter()
         .zip(&b)
@@ -204,7 +205,7 @@ fn forward_flight_wake_is_swept_aft() {
         let tip = w.tip_vortex(b);
         let (age, p) = *tip.last().unwrap();
         let travelled = 40.0 * 4f64.to_radians().cos() * age / m.omega_rad_s;
-        let psi_release = w.psi + 2.0 * std::f64::consts::PI * b as f64 / 4.0 - age;
+        let psi_release = w.psi() + 2.0 * std::f64::consts::PI * b as f64 / 4.0 - age;
         let dx = p[0] - m.radius_m * psi_release.cos();
         assert!(
             (dx / travelled - 1.0).abs() < 0.2,
@@ -268,9 +269,9 @@ fn prescribed_start_is_landgrebe_and_steady() {
         },
     };
     let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(Backend::Cpu)).unwrap();
-    assert_eq!(w.lattice.count, w.n_age);
-    assert_eq!(w.lattice.prev_count, w.n_age);
-    let b0 = hhc::aero::wake::bemt::hover(&m, w.polar.as_ref());
+    assert_eq!(w.lattice().count, w.n_age());
+    assert_eq!(w.lattice().prev_count, w.n_age());
+    let b0 = hhc::aero::wake::bemt::hover(&m, w.polar());
     let (sigma, tw) = (m.solidity(), landgrebe::linear_twist_deg(&m));
     let root = w.tip_vortex(0)[0].1;
     let rho0 = (root[0] * root[0] + root[1] * root[1]).sqrt() / m.radius_m;
@@ -281,7 +282,7 @@ fn prescribed_start_is_landgrebe_and_steady() {
         assert!((z - landgrebe::z_over_r(b0.ct, sigma, tw, 4, *age)).abs() < 1e-12);
     }
     let d = 15f64.to_radians();
-    for (p, q) in w.lattice.pos.iter().zip(&w.lattice.prev) {
+    for (p, q) in w.lattice().pos.iter().zip(&w.lattice().prev) {
         let back = [
             p[0] * d.cos() + p[1] * d.sin(),
             -p[0] * d.sin() + p[1] * d.cos(),
@@ -318,10 +319,10 @@ fn rigid_far_wakes_move_along_the_shaft() {
         let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(Backend::Cpu)).unwrap();
         w.run_revs(2.5, |_| {}).unwrap();
         // The velocities of the next step are computed with the thrust of this load update.
-        let vh = m.tip_speed_m_s() * (0.5 * w.loads.ct).sqrt();
+        let vh = m.tip_speed_m_s() * (0.5 * w.loads().ct).sqrt();
         w.step().unwrap();
-        let (na, nt, nf) = (w.n_age, w.trailers(), w.n_free);
-        let vel = &w.lattice.vel;
+        let (na, nt, nf) = (w.n_age(), w.trailers(), w.n_free());
+        let vel = &w.lattice().vel;
         let wz = match motion {
             WakeFarMotion::Axial => {
                 (0..4)
@@ -339,7 +340,7 @@ fn rigid_far_wakes_move_along_the_shaft() {
         }
         for b in 0..4 {
             for f in [b * nt, (b + 1) * nt - 1] {
-                for j in nf + 1..w.lattice.count {
+                for j in nf + 1..w.lattice().count {
                     let v = vel[f * na + j];
                     assert!(
                         v[0] == 0.0 && v[1] == 0.0 && (v[2] - wz).abs() < 1e-9 * wz.abs(),
@@ -378,7 +379,7 @@ fn far_wake_closes_the_vortex_lines() {
         };
         let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(Backend::Cpu)).unwrap();
         w.run_revs(2.5, |_| {}).unwrap();
-        let (na, nt, nf, count) = (w.n_age, w.trailers(), w.n_free, w.lattice.count);
+        let (na, nt, nf, count) = (w.n_age(), w.trailers(), w.n_free(), w.lattice().count);
         assert_eq!(count, na, "the wake has reached its full length");
         for b in 0..4 {
             let (root, tip) = (b * nt, b * nt + nt - 1);
@@ -409,7 +410,7 @@ fn far_wake_closes_the_vortex_lines() {
         }
         let mut ends = std::collections::HashSet::new();
         for f in 0..4 * nt {
-            let p = w.lattice.pos[f * na + count - 1];
+            let p = w.lattice().pos[f * na + count - 1];
             ends.insert(key(p[0], p[1], p[2]));
         }
         let mut checked = 0;
@@ -513,13 +514,13 @@ fn core_radius_cap_bounds_the_cores() {
         w.run_revs(2.0, |_| {}).unwrap();
         let mut rc = 0.0f64;
         for f in 0..m.blades * opts.physics.trailers {
-            for j in 0..w.lattice.count - 1 {
+            for j in 0..w.lattice().count - 1 {
                 if w.segment_active(f, j) {
                     rc = rc.max(w.core_radius(f, j));
                 }
             }
         }
-        (rc, w.capped_cores)
+        (rc, w.counters().capped_cores)
     };
     let (free_rc, free_capped) = max_core(&base);
     let cap = 0.009 * m.radius_m;
@@ -593,19 +594,19 @@ fn blade_symmetry_marches_the_full_wake_of_a_symmetric_hover() {
     let (sym, ct_sym) = run(true);
     let big_r = m.radius_m;
     let nt = opts.physics.trailers;
-    let na = sym.lattice.n_age;
+    let na = sym.lattice().n_age;
     let mut asym = 0.0f64;
     let mut diff = 0.0f64;
     for b in 0..m.blades {
         let a = 2.0 * std::f64::consts::PI * b as f64 / m.blades as f64;
         let (s_, c_) = a.sin_cos();
         for i in 0..nt * na {
-            let p0 = sym.lattice.pos[i];
-            let pb = sym.lattice.pos[b * nt * na + i];
+            let p0 = sym.lattice().pos[i];
+            let pb = sym.lattice().pos[b * nt * na + i];
             let r = [c_ * p0[0] - s_ * p0[1], s_ * p0[0] + c_ * p0[1], p0[2]];
             for c in 0..3 {
                 asym = asym.max((pb[c] - r[c]).abs() / big_r);
-                diff = diff.max((full.lattice.pos[b * nt * na + i][c] - pb[c]).abs() / big_r);
+                diff = diff.max((full.lattice().pos[b * nt * na + i][c] - pb[c]).abs() / big_r);
             }
         }
     }

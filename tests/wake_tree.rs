@@ -38,7 +38,7 @@ fn treecode_meets_tolerance_on_a_marched_wake() {
     w.run_revs(3.0, |_| {}).unwrap();
     let seg = w.current_segments();
     let mut pts = Points::default();
-    for p in &w.lattice.pos {
+    for p in &w.lattice().pos {
         pts.push(*p);
     }
     let d = Evaluator::DirectF64
@@ -116,10 +116,10 @@ fn free_wake_marches_with_the_treecode() {
     b.run_revs(0.5, |_| {}).unwrap();
     let big_r = m.radius_m;
     let worst = a
-        .lattice
+        .lattice()
         .pos
         .iter()
-        .zip(&b.lattice.pos)
+        .zip(&b.lattice().pos)
         .map(|(p, q)| {
             ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
         })

@@ -176,9 +176,9 @@ impl WakeInflow {
         let backend = crate::compute::Backend::from_env()?;
         let eval = Evaluator::for_options(&m.wake, backend);
         let mut wake = FreeWake::new(m, &m.wake, eval).map_err(wake_err)?;
-        let node_r_m: Vec<f64> = wake.span.node_r.iter().map(|r| r * m.radius_m).collect();
+        let node_r_m: Vec<f64> = wake.span().node_r.iter().map(|r| r * m.radius_m).collect();
         let qc_offset_m: Vec<f64> = wake
-            .span
+            .span()
             .node_r
             .iter()
             .map(|&r| {
@@ -246,7 +246,7 @@ impl WakeInflow {
         if !step.is_multiple_of(self.every) {
             return Ok(());
         }
-        let colloc = &self.wake.span.colloc_r;
+        let colloc = &self.wake.span().colloc_r;
         let mut gamma = Vec::with_capacity(blades.len() * colloc.len());
         for (b, st) in self.stations.iter().enumerate() {
             let g: Vec<(f64, f64)> = st

@@ -49,16 +49,16 @@ impl TipAverage {
 
     /// Add the wake's current state: every blade's tip node at every age present, and the loads.
     pub fn add(&mut self, w: &FreeWake) {
-        let big_r = w.model.radius_m;
-        let count = w.lattice.count;
+        let big_r = w.model().radius_m;
+        let count = w.lattice().count;
         if self.sum.len() < count {
             self.sum.resize(count, [0.0; 4]);
             self.n.resize(count, 0);
         }
-        for b in 0..w.model.blades {
+        for b in 0..w.model().blades {
             let f = b * w.trailers() + w.trailers() - 1;
             for j in 0..count {
-                let p = w.lattice.node(f, j);
+                let p = w.lattice().node(f, j);
                 let r = (p[0] * p[0] + p[1] * p[1]).sqrt() / big_r;
                 let z = p[2] / big_r;
                 let s = &mut self.sum[j];
@@ -69,8 +69,8 @@ impl TipAverage {
                 self.n[j] += 1;
             }
         }
-        self.ct += w.loads.ct;
-        self.cq += w.loads.cq;
+        self.ct += w.loads().ct;
+        self.cq += w.loads().cq;
         self.steps += 1;
     }
 
@@ -119,11 +119,11 @@ impl TipAverage {
     /// Landgrebe's tip-vortex (r/R, z/R) at every sampled age index and the window's mean C_T
     /// (solidity, fitted linear twist and blade count of the model).
     pub fn landgrebe(&self, w: &FreeWake) -> Vec<(f64, f64)> {
-        let m = &w.model;
+        let m = w.model();
         let (ct, sigma, tw) = (self.ct(), m.solidity(), landgrebe::linear_twist_deg(m));
         (0..self.ages())
             .map(|j| {
-                let a = (j as f64 * w.opts.numerics.dpsi_deg).to_radians();
+                let a = (j as f64 * w.opts().numerics.dpsi_deg).to_radians();
                 (
                     landgrebe::r_over_r(ct, a),
                     landgrebe::z_over_r(ct, sigma, tw, m.blades, a),
@@ -136,10 +136,10 @@ impl TipAverage {
     /// the mean (r/R, z/R) per wake age and, in hover, Landgrebe's trajectory at the window's mean
     /// C_T.
     pub fn curve(&self, w: &FreeWake, hover: bool) -> TipMeanCurve {
-        let d = w.opts.numerics.dpsi_deg;
+        let d = w.opts().numerics.dpsi_deg;
         TipMeanCurve {
             steps: self.steps,
-            blades: w.model.blades,
+            blades: w.model().blades,
             ct: self.ct(),
             age_deg: (0..self.ages()).map(|j| j as f64 * d).collect(),
             mean: (0..self.ages())
@@ -153,7 +153,7 @@ impl TipAverage {
     /// Landgrebe's tip-vortex position at the window's mean C_T (`landgrebe_r_over_r`,
     /// `landgrebe_z_over_r`: solidity, fitted linear twist and blade count of the model).
     pub fn write_csv(&self, w: &FreeWake, hover: bool, path: &Path) -> anyhow::Result<()> {
-        let d = w.opts.numerics.dpsi_deg;
+        let d = w.opts().numerics.dpsi_deg;
         let refs = if hover { self.landgrebe(w) } else { Vec::new() };
         write_atomic(path, |o| {
             write!(o, "wake_age_deg,r_over_r,z_over_r,r_std,z_std,samples")?;

@@ -73,7 +73,7 @@ pub fn run(
     opts.physics.polar = WakePolar::Table;
     let mut w = FreeWake::with_resolver(model, &opts, eval, resolve).map_err(aero_err)?;
     let per_rev = (360.0 / opts.numerics.dpsi_deg).round() as usize;
-    let np = w.span.panels();
+    let np = w.span().panels();
     let nb = model.blades;
     let rho = model.atmosphere.density_kg_m3;
     let big_r = model.radius_m;
@@ -95,15 +95,15 @@ pub fn run(
         let (mut t, mut q) = (0.0, 0.0);
         for _ in 0..per_rev {
             w.step().map_err(aero_err)?;
-            t += w.loads.thrust_n;
-            q += w.loads.torque_nm;
+            t += w.loads().thrust_n;
+            q += w.loads().torque_nm;
             if last {
-                let psi = w.psi.rem_euclid(2.0 * PI);
+                let psi = w.psi().rem_euclid(2.0 * PI);
                 for k in 0..np {
-                    let rb = w.span.colloc_r[k];
-                    let s = w.samples[k];
-                    let (cl, cd) = w.polar.cl_cd(rb, s.alpha_rad, s.mach);
-                    let cm = w.polar.cm(rb, s.alpha_rad, s.mach);
+                    let rb = w.span().colloc_r[k];
+                    let s = w.samples()[k];
+                    let (cl, cd) = w.polar().cl_cd(rb, s.alpha_rad, s.mach);
+                    let cm = w.polar().cm(rb, s.alpha_rad, s.mach);
                     grid.push((rb, psi, s.lambda_i));
                     blade1.push(ElementRecord {
                         psi_rad: psi,
@@ -114,9 +114,9 @@ pub fn run(
                         fz_n_m: s.fz_n_m,
                         lambda_i: s.lambda_i,
                     });
-                    let dr = w.span.node_r[k + 1] - w.span.node_r[k];
+                    let dr = w.span().node_r[k + 1] - w.span().node_r[k];
                     for b in 0..nb {
-                        lam_acc += w.samples[b * np + k].lambda_i * rb * dr;
+                        lam_acc += w.samples()[b * np + k].lambda_i * rb * dr;
                         area_acc += rb * dr;
                     }
                 }

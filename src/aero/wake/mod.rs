@@ -34,7 +34,7 @@
 //!
 //! **Guard against blow-up.** Velocities are bounded by the viscous cores (no singular kernel),
 //! the induced speed at a node is clipped to `max_induced_over_tip_speed` x Omega R (default 1,
-//! counted in [`rotor::FreeWake::clipped`]); more than 1 % of the nodes clipped in one evaluation
+//! counted in [`rotor::Counters::clipped`]); more than 1 % of the nodes clipped in one evaluation
 //! (at least 10) stops the run with [`WakeError::Diverged`], non-finite velocities with an error,
 //! and the wake length is fixed.
 //!
@@ -48,6 +48,9 @@
 //! [`coupled`]). The elastic rotor of `rotor` drives the same wake with its deformed blades
 //! ([`driven`]: [`FreeWake::start_driven`], [`FreeWake::step_driven`]; the caller supplies the
 //! lifting-line nodes and the bound circulation; one march for both drivers).
+//!
+//! State: [`rotor::FreeWake`] (its fields private, read through its accessors; the counters of a
+//! run grouped in [`Counters`]), the lifting-line stations [`span`].
 //!
 //! Treecode: [`tree`] (barycentric Lagrange treecode with a bound on the core error);
 //! [`prescribed`] is the prescribed hover wake of its tests and benchmarks.
@@ -72,13 +75,14 @@ pub mod polar;
 pub mod prescribed;
 pub mod rotor;
 pub mod run;
+pub mod span;
 pub mod study;
 pub mod symmetry;
 pub mod verify;
 pub mod vtp;
 
 pub use eval::Evaluator;
-pub use rotor::{FreeWake, Loads};
+pub use rotor::{Counters, FreeWake, Loads};
 
 /// Failure of a wake run.
 #[derive(Debug, thiserror::Error)]

@@ -21,16 +21,16 @@ type Line = (usize, usize, Vec<[f64; 3]>, Vec<f64>, Vec<f64>);
 fn lines(w: &FreeWake) -> Vec<Line> {
     let nt = w.trailers();
     let mut out = Vec::new();
-    for f in 0..w.lattice.n_fil {
+    for f in 0..w.lattice().n_fil {
         let mut pts = Vec::new();
         let mut g = Vec::new();
         let mut rc = Vec::new();
-        for j in 0..w.lattice.count {
+        for j in 0..w.lattice().count {
             if j > 0 && !w.segment_active(f, j - 1) {
                 break;
             }
-            pts.push(w.lattice.node(f, j));
-            let js = if j + 1 < w.lattice.count && w.segment_active(f, j) {
+            pts.push(w.lattice().node(f, j));
+            let js = if j + 1 < w.lattice().count && w.segment_active(f, j) {
                 j
             } else {
                 j.saturating_sub(1)
@@ -137,10 +137,10 @@ pub fn write_vtp(w: &FreeWake, path: &Path) -> anyhow::Result<()> {
 
 /// Write the tip-vortex trajectory of every blade.
 pub fn write_tip_csv(w: &FreeWake, path: &Path) -> anyhow::Result<()> {
-    let big_r = w.model.radius_m;
+    let big_r = w.model().radius_m;
     write_atomic(path, |o| {
         writeln!(o, "blade,wake_age_deg,r_over_r,z_over_r,x_over_r,y_over_r")?;
-        for b in 0..w.model.blades {
+        for b in 0..w.model().blades {
             for (age, p) in w.tip_vortex(b) {
                 writeln!(
                     o,
@@ -160,7 +160,7 @@ pub fn write_tip_csv(w: &FreeWake, path: &Path) -> anyhow::Result<()> {
 
 /// Induced velocity on the disk plane z = 0 on `nr` x `npsi` points (r/R from 0.05 to 1).
 pub fn disk_inflow(w: &FreeWake, nr: usize, npsi: usize) -> Result<Vec<[f64; 5]>, WakeError> {
-    let big_r = w.model.radius_m;
+    let big_r = w.model().radius_m;
     let mut pts = Points::default();
     let mut grid = Vec::new();
     for i in 0..nr {
@@ -183,7 +183,7 @@ pub fn disk_inflow(w: &FreeWake, nr: usize, npsi: usize) -> Result<Vec<[f64; 5]>
 /// Write the disk inflow survey.
 pub fn write_disk_csv(w: &FreeWake, path: &Path, nr: usize, npsi: usize) -> anyhow::Result<()> {
     let rows = disk_inflow(w, nr, npsi)?;
-    let vt = w.model.tip_speed_m_s();
+    let vt = w.model().tip_speed_m_s();
     write_atomic(path, |o| {
         writeln!(o, "r_over_r,psi_deg,u_m_s,v_m_s,w_m_s,lambda_i")?;
         for r in &rows {

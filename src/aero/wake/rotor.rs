@@ -1,10 +1,20 @@
 //! The rotor's free-vortex wake coupled to a lifting line: geometry, strengths, core growth and
 //! the step that ties them together (see the module docs of [`super`]).
+//!
+//! The wake's fields are private: those its step needs are visible inside `aero::wake` (the
+//! lifting line, the initial condition, the driven blades and the blade symmetry advance them),
+//! the velocity summation, the free-wake length and the [`Counters`] only here. Users read the
+//! state through the accessors of [`FreeWake`] (`model()`, `opts()`, `span()`, `lattice()`,
+//! `gamma()`, `gamma_bound()`, `psi()`, `steps()`, `loads()`, `samples()`, `polar()`,
+//! `counters()`, ...; in the submodule `state`) and change it only by stepping it
+//! ([`FreeWake::step`], [`FreeWake::start_driven`], [`FreeWake::step_driven`]) or by
+//! [`FreeWake::set_polar`].
 
 use super::blend::NearFieldBlend;
 use super::eval::Evaluator;
 use super::march::{Lattice, WakeScheme};
 use super::polar::{LinearPolar, SectionPolar, TablePolar};
+use super::span::Span;
 use super::symmetry::rot_z;
 use super::WakeError;
 use crate::aero::airfoil::AirfoilTable;
@@ -15,8 +25,9 @@ use crate::model::rotor::{
     RotorModel, WakeFarMotion, WakeInitial, WakeOptions, WakePolar, WakeSelfInduction,
 };
 use nalgebra::Vector3;
-use std::f64::consts::PI;
 use std::sync::Arc;
+
+mod state;
 
 /// Rotor loads of the last step (hub frame H).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -46,50 +57,22 @@ pub struct PanelSample {
     pub lambda_i: f64,
 }
 
-/// Spanwise discretization of the lifting line (same on every blade).
-#[derive(Debug, Clone)]
-pub struct Span {
-    /// Trailed-filament stations r/R, root to tip: the mean of uniform and half-sine spacing
-    /// (finer at the tip, but no panel shorter than about half the uniform one, which keeps the
-    /// explicit circulation update stable).
-    pub node_r: Vec<f64>,
-    /// Collocation stations r/R (panel midpoints).
-    pub colloc_r: Vec<f64>,
-    /// Chord at the collocation stations (m).
-    pub chord_m: Vec<f64>,
-    /// Built-in twist at the collocation stations (rad).
-    pub twist_rad: Vec<f64>,
-    /// Chord at the filament stations (m), for the initial core radius.
-    pub node_chord_m: Vec<f64>,
-}
-
-impl Span {
-    /// Stations for `trailers` filaments on the blade of `m`.
-    pub fn new(m: &RotorModel, trailers: usize) -> Self {
-        let r0 = m.root_cutout_m / m.radius_m;
-        let n = trailers;
-        let node_r: Vec<f64> = (0..n)
-            .map(|k| {
-                let t = k as f64 / (n - 1) as f64;
-                r0 + (1.0 - r0) * 0.5 * (t + (0.5 * PI * t).sin())
-            })
-            .collect();
-        let colloc_r: Vec<f64> = node_r.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
-        let chord_m = colloc_r.iter().map(|&r| m.section_at(r).0).collect();
-        let twist_rad = colloc_r.iter().map(|&r| m.section_at(r).1).collect();
-        let node_chord_m = node_r.iter().map(|&r| m.section_at(r).0).collect();
-        Self {
-            node_r,
-            colloc_r,
-            chord_m,
-            twist_rad,
-            node_chord_m,
-        }
-    }
-    /// Number of panels.
-    pub fn panels(&self) -> usize {
-        self.colloc_r.len()
-    }
+/// Counters of a wake run ([`FreeWake::counters`]): totals since the start, except
+/// `last_segments`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Segments in the last velocity evaluation.
+    pub last_segments: usize,
+    /// Times the blow-up guard clipped a node velocity.
+    pub clipped: usize,
+    /// Times the strain correction would have grown a core beyond
+    /// [`FreeWake::max_core_m`] and was stopped there.
+    pub capped_cores: usize,
+    /// Evaluations (with `velocity = "tree-checked"`) whose sampled error exceeded the
+    /// tolerance and that were redone with the treecode's core bound.
+    pub checked_fallbacks: usize,
+    /// Batched velocity evaluations.
+    pub evaluations: usize,
 }
 
 /// Free-vortex wake of an isolated rotor: blades rigid with the kinematics of the model and its
@@ -101,13 +84,13 @@ impl Span {
 #[derive(Clone)]
 pub struct FreeWake {
     /// The rotor.
-    pub model: RotorModel,
+    pub(super) model: RotorModel,
     /// Wake options (from `model.wake`, possibly overridden).
-    pub opts: WakeOptions,
+    pub(super) opts: WakeOptions,
     /// Lifting-line stations.
-    pub span: Span,
+    pub(super) span: Span,
     /// Wake markers; filament `b * trailers + m`.
-    pub lattice: Lattice,
+    pub(super) lattice: Lattice,
     /// Ring (lattice panel) strengths, index `(b * panels + k) * n_age + j` (m^2/s).
     pub(super) ring: Vec<f64>,
     /// Core radius of trailed segment `j -> j+1`, index `f * n_age + j` (m).
@@ -115,44 +98,34 @@ pub struct FreeWake {
     /// Length of trailed segment `j -> j+1` at the last step (m).
     pub(super) len: Vec<f64>,
     /// Bound circulation per blade and panel, after roll-up (m^2/s).
-    pub gamma: Vec<f64>,
+    pub(super) gamma: Vec<f64>,
     /// Bound circulation before roll-up (the lifting-line solution) (m^2/s).
-    pub gamma_bound: Vec<f64>,
+    pub(super) gamma_bound: Vec<f64>,
     /// Blade-1 azimuth (rad).
-    pub psi: f64,
+    pub(super) psi: f64,
     /// Steps taken.
-    pub steps: usize,
+    pub(super) steps: usize,
     /// Ages in the free wake (segments per free filament).
-    pub n_free: usize,
+    n_free: usize,
     /// Nodes per filament when the wake is full (free + far wake + 1).
-    pub n_age: usize,
+    pub(super) n_age: usize,
     /// Wake age (steps) at which the trailed sheet outboard of the peak rolls up (0 = at the
     /// blade).
-    pub n_rollup: usize,
+    pub(super) n_rollup: usize,
     /// Loads of the last step.
-    pub loads: Loads,
+    pub(super) loads: Loads,
     /// Induced velocity at the collocation points of the last evaluation (m/s).
-    pub colloc_vel: Vec<[f64; 3]>,
+    pub(super) colloc_vel: Vec<[f64; 3]>,
     /// Flow and load per blade and panel at the last load update (index `b * panels + k`).
-    pub samples: Vec<PanelSample>,
+    pub(super) samples: Vec<PanelSample>,
     /// Section polar (shared: immutable).
-    pub polar: Arc<dyn SectionPolar>,
+    pub(super) polar: Arc<dyn SectionPolar>,
     /// Velocity summation.
-    pub eval: Evaluator,
-    /// Segments in the last velocity evaluation.
-    pub last_segments: usize,
-    /// Times the blow-up guard clipped a node velocity (total).
-    pub clipped: usize,
-    /// Times the strain correction would have grown a core beyond
-    /// [`FreeWake::max_core_m`] and was stopped there (total).
-    pub capped_cores: usize,
-    /// Evaluations (with `velocity = "tree-checked"`) whose sampled error exceeded the
-    /// tolerance and that were redone with the treecode's core bound.
-    pub checked_fallbacks: usize,
-    /// Batched velocity evaluations so far.
-    pub evaluations: usize,
+    eval: Evaluator,
+    /// Counters of the velocity evaluations and the guards.
+    counters: Counters,
     /// Peters-He near-field blend of the blade inflow (`[wake] peters_he_blend` > 0).
-    pub blend: Option<NearFieldBlend>,
+    pub(super) blend: Option<NearFieldBlend>,
     /// Whether a caller drives the blades ([`FreeWake::start_driven`]): the wake then has no
     /// lifting line of its own and evaluates no collocation points.
     pub(super) driven: bool,
@@ -216,11 +189,7 @@ impl FreeWake {
             samples: vec![PanelSample::default(); nb * np],
             polar,
             eval,
-            last_segments: 0,
-            clipped: 0,
-            capped_cores: 0,
-            checked_fallbacks: 0,
-            evaluations: 0,
+            counters: Counters::default(),
             blend: None,
             driven: false,
             span,
@@ -471,7 +440,7 @@ impl FreeWake {
 
     /// Filament-strain correction r_c *= sqrt(l_old / l_new) (volume of the core conserved;
     /// Bhagwat & Leishman 2002), at most [`FreeWake::max_core_m`] (counted in
-    /// [`FreeWake::capped_cores`]), then store the new lengths.
+    /// [`Counters::capped_cores`]), then store the new lengths.
     fn strain(&mut self) {
         let na = self.n_age;
         let count = self.lattice.count;
@@ -486,7 +455,7 @@ impl FreeWake {
                 if j > 0 && l_old > 0.0 && l_new > 0.0 {
                     let r = self.rc[k] * (l_old / l_new).sqrt();
                     if r > cap {
-                        self.capped_cores += 1;
+                        self.counters.capped_cores += 1;
                     }
                     self.rc[k] = r.min(cap);
                 }
@@ -579,7 +548,7 @@ impl FreeWake {
     ) -> Result<Vec<[f64; 3]>, WakeError> {
         let (nb, nt, np, na) = (self.nb(), self.nt(), self.np(), self.n_age);
         let seg = self.segments(pos, count);
-        self.last_segments = seg.len();
+        self.counters.last_segments = seg.len();
         let free = count.min(self.n_free + 1);
         // With blade symmetry only blade 0's points are evaluated (super::symmetry).
         let ne = self.evaluated_blades();
@@ -600,8 +569,8 @@ impl FreeWake {
         let ev = self
             .eval
             .induce_reporting(&seg, &pts, self.opts.physics.core)?;
-        self.evaluations += 1;
-        self.checked_fallbacks += usize::from(ev.check.is_some_and(|c| c.fell_back));
+        self.counters.evaluations += 1;
+        self.counters.checked_fallbacks += usize::from(ev.check.is_some_and(|c| c.fell_back));
         let v = ev.velocity;
         if let Some(i) = v.iter().position(|x| !x.iter().all(|c| c.is_finite())) {
             return Err(WakeError::NonFinite(format!(
@@ -630,7 +599,7 @@ impl FreeWake {
                 q += 1;
                 let s = Vector3::from(vi).norm();
                 if s > cap {
-                    self.clipped += 1;
+                    self.counters.clipped += 1;
                     clipped_now += 1;
                     for c in vi.iter_mut() {
                         *c *= cap / s;

@@ -26,14 +26,14 @@ impl FreeWake {
         revs: f64,
         mut on_step: impl FnMut(&FreeWake),
     ) -> Result<RunSummary, WakeError> {
-        let per_rev = (360.0 / self.opts.numerics.dpsi_deg).round() as usize;
-        let n = (revs * 360.0 / self.opts.numerics.dpsi_deg).round() as usize;
+        let per_rev = (360.0 / self.opts().numerics.dpsi_deg).round() as usize;
+        let n = (revs * 360.0 / self.opts().numerics.dpsi_deg).round() as usize;
         let (mut ct, mut cq, mut k) = (0.0, 0.0, 0usize);
         for i in 0..n {
             self.step()?;
             if i + per_rev >= n {
-                ct += self.loads.ct;
-                cq += self.loads.cq;
+                ct += self.loads().ct;
+                cq += self.loads().cq;
                 k += 1;
             }
             on_step(self);
@@ -43,7 +43,7 @@ impl FreeWake {
             ct: ct / k,
             cq: cq / k,
             steps: n,
-            segments: self.last_segments,
+            segments: self.counters().last_segments,
             mean: None,
         })
     }

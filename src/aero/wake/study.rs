@@ -176,35 +176,35 @@ impl RunConfig {
             .map(|a| ((a * per_rev).round() as u64).clamp(1, total));
         let mut avg = TipAverage::new();
         let mut summary = w.run_revs(self.revs, |w| {
-            if window.is_some_and(|n| w.steps as u64 + n > total) {
+            if window.is_some_and(|n| w.steps() as u64 + n > total) {
                 avg.add(w);
             }
             let step_s = clock.elapsed().as_secs_f64();
             clock = std::time::Instant::now();
             history.push([
-                w.steps as f64,
-                w.psi.to_degrees(),
-                w.loads.ct,
-                w.loads.cq,
-                w.loads.gamma_max_m2_s,
-                w.last_segments as f64,
+                w.steps() as f64,
+                w.psi().to_degrees(),
+                w.loads().ct,
+                w.loads().cq,
+                w.loads().gamma_max_m2_s,
+                w.counters().last_segments as f64,
                 step_s,
-                (w.clipped - clipped_before) as f64,
+                (w.counters().clipped - clipped_before) as f64,
             ]);
-            clipped_before = w.clipped;
+            clipped_before = w.counters().clipped;
             progress.step(&StepReport {
-                step: w.steps as u64,
+                step: w.steps() as u64,
                 total,
-                revolutions: w.steps as f64 / per_rev,
-                revolution_done: w.steps % per_rev_steps == 0,
-                ct: w.loads.ct,
-                segments: w.last_segments,
+                revolutions: w.steps() as f64 / per_rev,
+                revolution_done: w.steps() % per_rev_steps == 0,
+                ct: w.loads().ct,
+                segments: w.counters().last_segments,
                 elapsed_s: start.elapsed().as_secs_f64(),
                 step_s,
             });
             if let Some(k) = snap {
-                if w.steps % k == 0 && snap_err.is_none() {
-                    let p = out.join(format!("wake_step{:06}.vtp", w.steps));
+                if w.steps() % k == 0 && snap_err.is_none() {
+                    let p = out.join(format!("wake_step{:06}.vtp", w.steps()));
                     if let Err(e) = output::write_vtp(w, &p) {
                         snap_err = Some(e);
                     }
@@ -246,26 +246,26 @@ impl RunConfig {
         ) {
             eprintln!(
                 "tree-checked: {} of {} velocity evaluations exceeded the tolerance at the sampled targets and were redone with the core bound",
-                w.checked_fallbacks, w.evaluations
+                w.counters().checked_fallbacks, w.counters().evaluations
             );
         }
-        if w.clipped > 0 {
+        if w.counters().clipped > 0 {
             eprintln!(
                 "warning: the blow-up guard clipped {} node velocities to {} x Omega R (per step: history.csv, column clipped)",
-                w.clipped, self.opts.numerics.max_induced_over_tip_speed
+                w.counters().clipped, self.opts.numerics.max_induced_over_tip_speed
             );
         }
         if let Some(b) = crate::io::peak_rss_bytes() {
             eprintln!(
                 "peak resident memory {:.1} MiB ({} segments in the last evaluation)",
                 b as f64 / (1u64 << 20) as f64,
-                w.last_segments
+                w.counters().last_segments
             );
         }
-        if w.capped_cores > 0 {
+        if w.counters().capped_cores > 0 {
             eprintln!(
                 "warning: {} core radii reached wake.max_core_radius_over_r = {} (filament strain correction stopped there)",
-                w.capped_cores, self.opts.physics.max_core_radius_over_r
+                w.counters().capped_cores, self.opts.physics.max_core_radius_over_r
             );
         }
         Ok((summary, record))

@@ -160,9 +160,9 @@ fn evaluator() -> anyhow::Result<Evaluator> {
 
 /// Mean tip-vortex (r/R, z/R) over the blades at wake age `age_deg`.
 pub fn tip_at(w: &FreeWake, age_deg: f64) -> (f64, f64) {
-    let j = (age_deg / w.opts.numerics.dpsi_deg).round() as usize;
-    let big_r = w.model.radius_m;
-    let nb = w.model.blades;
+    let j = (age_deg / w.opts().numerics.dpsi_deg).round() as usize;
+    let big_r = w.model().radius_m;
+    let nb = w.model().blades;
     let (mut r, mut z) = (0.0, 0.0);
     for b in 0..nb {
         let p = w.tip_vortex(b)[j].1;
@@ -193,7 +193,7 @@ pub fn averaged_hover(
     ages_deg: &[f64],
 ) -> anyhow::Result<HoverAverage> {
     w.run_revs(settle, |_| {})?;
-    let per_block = (720.0 / w.opts.numerics.dpsi_deg).round() as usize;
+    let per_block = (720.0 / w.opts().numerics.dpsi_deg).round() as usize;
     let mut blocks: Vec<TipAverage> = Vec::new();
     let mut i = 0usize;
     w.run_revs(avg, |w| {
@@ -213,7 +213,7 @@ pub fn averaged_hover(
     if !i.is_multiple_of(per_block) && blocks.len() > 1 {
         blocks.pop();
     }
-    let d = w.opts.numerics.dpsi_deg;
+    let d = w.opts().numerics.dpsi_deg;
     let means: Vec<Vec<(f64, f64)>> = blocks
         .iter()
         .map(|b| {
@@ -306,8 +306,8 @@ fn momentum_case(dpsi: f64, trailers: usize, symmetric: bool) -> anyhow::Result<
     let mut w = FreeWake::new(&m, &opts, evaluator()?)?;
     let ct = averaged_hover(&mut w, SETTLE_REVS, AVERAGE_REVS, &[])?.ct;
     // Same polar as the wake (the hover cases use the linear polar).
-    let b = super::bemt::hover(&m, w.polar.as_ref());
-    let bt = super::bemt::hover_tip_loss(&m, w.polar.as_ref());
+    let b = super::bemt::hover(&m, w.polar());
+    let bt = super::bemt::hover_tip_loss(&m, w.polar());
     Ok(vec![
         Check::new("ct_ratio", 1.0, ct / b.ct, 0.05),
         Check::info("ct_free_wake", ct),
@@ -344,8 +344,8 @@ fn caradonna_tung_case() -> anyhow::Result<Vec<Check>> {
     };
     let mut w = FreeWake::new(&m, &opts, evaluator()?)?;
     let h = averaged_hover(&mut w, SETTLE_REVS, AVERAGE_REVS, &[])?;
-    let b = super::bemt::hover(&m, w.polar.as_ref());
-    let bt = super::bemt::hover_tip_loss(&m, w.polar.as_ref());
+    let b = super::bemt::hover(&m, w.polar());
+    let bt = super::bemt::hover_tip_loss(&m, w.polar());
     Ok(vec![
         Check::new("ct", CARADONNA_TUNG_CT, h.ct, 0.05),
         Check::info("ct_bemt", b.ct),
