@@ -36,18 +36,18 @@ impl FreeWake {
     /// Replace the impulsive-start state by a full-length prescribed hover wake (module docs).
     pub(super) fn prescribe(&mut self) -> Result<(), WakeError> {
         let (nb, nt, na) = (self.nb(), self.nt(), self.n_age);
-        let m = self.model.clone();
+        let m = &self.model;
         let big_r = m.radius_m;
         let vt = m.tip_speed_m_s();
-        let b0 = bemt::hover(&m, self.polar.as_ref());
+        let b0 = bemt::hover(m, self.polar.as_ref());
         // 1. Bound circulation under the uniform momentum inflow.
         for v in self.colloc_vel.iter_mut() {
             *v = [0.0, 0.0, -b0.lambda * vt];
         }
         self.update_loads(0.0, 1.0);
         // 2. Geometry: Landgrebe's tip vortex at the BEMT C_T.
-        let sigma = m.solidity();
-        let tw = landgrebe::linear_twist_deg(&m);
+        let sigma = self.model.solidity();
+        let tw = landgrebe::linear_twist_deg(&self.model);
         let d = self.dpsi();
         let roots = self.roots(0.0);
         let mut pos = vec![[0.0; 3]; nb * nt * na];
@@ -90,8 +90,7 @@ impl FreeWake {
         // 4. Strengths and cores, iterated with the wake's own inflow.
         for it in 0..=LOAD_ITERATIONS {
             self.fill_history();
-            let pos = self.lattice.pos.clone();
-            let v = self.evaluate(0.0, &pos, na)?;
+            let v = self.evaluate_current(0.0)?;
             if it == LOAD_ITERATIONS {
                 self.lattice.vel = v;
             } else {

@@ -151,7 +151,7 @@ impl FreeWake {
     /// Leishman / Johnson).
     pub(super) fn update_loads(&mut self, psi: f64, relax: f64) {
         let (nb, np, na) = (self.nb(), self.np(), self.n_age);
-        let m = self.model.clone();
+        let m = &self.model;
         let omega = m.omega_rad_s;
         let big_r = m.radius_m;
         let vinf = self.freestream();
@@ -179,7 +179,7 @@ impl FreeWake {
                     }
                 })
                 .collect();
-            let vi0: Vec<[f64; 3]> = self.colloc_vel[b * np..(b + 1) * np].to_vec();
+            let vi0 = &self.colloc_vel[b * np..(b + 1) * np];
             let a = if implicit {
                 self.near_influence(b, &colloc)
             } else {
@@ -200,7 +200,7 @@ impl FreeWake {
                     .collect()
             };
             let neg: Vec<f64> = used.iter().map(|g| -g).collect();
-            let far = apply(&neg, &vi0);
+            let far = apply(&neg, vi0);
             // Blade inflow: the wake's, optionally blended with Peters-He (super::blend).
             let psi_b = blade.psi_rad;
             let blend = self.blend.as_ref();
@@ -304,8 +304,8 @@ impl FreeWake {
                 gmax = gmax.max(gb.abs());
             }
             // Loads with the relaxed circulation's inflow.
-            let gb: Vec<f64> = self.gamma_bound[b * np..(b + 1) * np].to_vec();
-            let (rings, _) = rings_of(&gb);
+            let gb = &self.gamma_bound[b * np..(b + 1) * np];
+            let (rings, _) = rings_of(gb);
             let vi = inflow(apply(&rings, &far));
             for k in 0..np {
                 let e = self.element(&panels[k], vi[k]);
@@ -320,7 +320,7 @@ impl FreeWake {
                 };
             }
             // Roll-up: rings outboard of the peak carry the peak.
-            let (r, _) = roll_up(&gb, search);
+            let (r, _) = roll_up(gb, search);
             self.gamma[b * np..(b + 1) * np].copy_from_slice(&r);
         }
         let rho = m.atmosphere.density_kg_m3;
@@ -387,18 +387,10 @@ mod tests {
         assert_eq!(roll_up(&g, 0).1, 0);
         let mut w = wake(WakeCirculation::Implicit, 8, 1);
         assert_eq!(w.rollup_panels(), 7);
-        let m = w.model.clone();
-        let opts = {
-            let base_opts = w.opts.clone();
-            WakeOptions {
-                physics: WakePhysics {
-                    rollup_peak_max_r_over_r: 0.95,
-                    ..base_opts.physics
-                },
-                ..base_opts
-            }
-        };
-        w = FreeWake::new(&m, &opts, Evaluator::DirectF64).unwrap();
+        // A new options value (owned: the next wake is built from it and `bad` from it).
+        let mut opts = w.opts.clone();
+        opts.physics.rollup_peak_max_r_over_r = 0.95;
+        w = FreeWake::new(&w.model, &opts, Evaluator::DirectF64).unwrap();
         let inside = w.span.colloc_r.iter().filter(|&&r| r <= 0.95).count();
         assert_eq!(w.rollup_panels(), inside);
         assert!(inside < 7);
@@ -434,10 +426,9 @@ mod tests {
             w.step().unwrap();
         }
         let (np, na) = (w.np(), w.n_age);
-        let pos = w.lattice.pos.clone();
-        let count = w.lattice.count;
-        w.evaluate(w.psi, &pos, count).unwrap();
+        w.evaluate_current(w.psi).unwrap();
         w.update_loads(w.psi, 1.0);
+        // The copy is the algorithm's: the solution is compared after the second update.
         let solved = w.gamma_bound.clone();
         for k in 0..np {
             w.ring[k * na] = if w.n_rollup == 0 {
@@ -446,7 +437,7 @@ mod tests {
                 w.gamma_bound[k]
             };
         }
-        w.evaluate(w.psi, &pos, count).unwrap();
+        w.evaluate_current(w.psi).unwrap();
         // Blade element with the re-evaluated inflow, no relaxation, no further solve.
         w.opts.numerics.circulation = WakeCirculation::Explicit;
         w.update_loads(w.psi, 1.0);

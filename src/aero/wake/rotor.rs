@@ -662,6 +662,17 @@ impl FreeWake {
         Ok(out)
     }
 
+    /// [`FreeWake::evaluate`] at the current markers (`lattice.pos`, `lattice.count`). The
+    /// positions are moved out for the call (the evaluation reads no lattice: [`FreeWake::march`]
+    /// evaluates with the lattice taken out too) and put back, also on failure.
+    pub(super) fn evaluate_current(&mut self, psi: f64) -> Result<Vec<[f64; 3]>, WakeError> {
+        let pos = std::mem::take(&mut self.lattice.pos);
+        let count = self.lattice.count;
+        let v = self.evaluate(psi, &pos, count);
+        self.lattice.pos = pos;
+        v
+    }
+
     /// Tip-vortex nodes of blade b: (wake age rad, position m), youngest first.
     pub fn tip_vortex(&self, b: usize) -> Vec<(f64, [f64; 3])> {
         let f = b * self.nt() + self.nt() - 1;
