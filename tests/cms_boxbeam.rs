@@ -10,6 +10,7 @@ use hhc::cms::newmark::TimeFunction;
 use hhc::cms::superelement::SuperElement;
 use hhc::cms::verify::{reduced_vs_full, rel_diff, supported_box_beam, transient_histories};
 use hhc::cms::{lowest_modes, reduce, EigenOptions, Method};
+use hhc::structure::NodeId;
 
 /// The free box beam reduced by Herting onto the load node: the rigid translation mass of the
 /// super-element is the wall mass rho * perimeter * t * L = 11 775 kg (the cap is massless).
@@ -18,7 +19,9 @@ fn free_box_beam_superelement_mass() {
     let bb = build(&BoxBeamSpec::thesis(4)).unwrap();
     let o = EigenOptions::new(10);
     let red = reduce(&bb.k, &bb.m, &bb.boundary, Method::Herting, 10, &o).unwrap();
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0, 0.0, 10.0])], &[0.01]).unwrap();
+    let se =
+        SuperElement::from_reduction(&red, &[(NodeId::from_index(0), [0.0, 0.0, 10.0])], &[0.01])
+            .unwrap();
     let mass = 7850.0 * 3.0 * 0.05 * 10.0;
     for axis in 0..3 {
         let m = se.rigid_translation_mass(axis);

@@ -9,6 +9,7 @@ use hhc::cms::shell::{shell_matrices, ShellSection};
 use hhc::cms::sparse::Csc;
 use hhc::cms::superelement::SuperElement;
 use hhc::cms::{dense_lowest, lowest_modes, reduce, CmsError, EigenOptions, Method};
+use hhc::structure::NodeId;
 use nalgebra::{DMatrix, DVector};
 
 /// A free square steel plate (1 m, t = 0.02 m) bent into an L (two 4 x 4 panels meeting at 90
@@ -171,7 +172,7 @@ fn herting_exact_for_retained_free_modes() {
     );
     // rigid modes: 6 inertia-relief columns + 8 elastic
     assert_eq!(red.n_modal(), 14);
-    let se = SuperElement::from_reduction(&red, &[(3, [0.0; 3])], &[]).unwrap();
+    let se = SuperElement::from_reduction(&red, &[(NodeId::from_index(3), [0.0; 3])], &[]).unwrap();
     let mass = 2700.0 * 0.02 * 2.0; // two 1 m^2 panels
     for axis in 0..3 {
         let mt = se.rigid_translation_mass(axis);
@@ -242,7 +243,8 @@ fn superelement_modal_damping_ratio() {
     )
     .unwrap();
     let zeta = [0.02];
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0; 3])], &zeta).unwrap();
+    let se =
+        SuperElement::from_reduction(&red, &[(NodeId::from_index(0), [0.0; 3])], &zeta).unwrap();
     let nb = 6;
     let nm = se.n_modal;
     let mm = se.mass.view((nb, nb), (nm, nm)).clone_owned();

@@ -2,7 +2,7 @@
 //! numerical dissipation and constraint satisfaction.
 
 use hhc::structure::integrator::Integrator;
-use hhc::structure::{DamperLaw, Force, Joint, JointKind, RigidBody, System, TimeFn};
+use hhc::structure::{DamperLaw, Force, Joint, JointId, JointKind, RigidBody, System, TimeFn};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -136,7 +136,7 @@ fn rho_inf_below_one_damps_high_modes_only() {
             })
             .unwrap();
             // initial displacement 0.01 m
-            sys.nodes[n].x.z = 0.01;
+            sys.node_mut(n).x.z = 0.01;
         }
         sys
     };
@@ -258,7 +258,7 @@ fn slider_crank_keeps_constraints() {
         let pe: f64 = bodies
             .iter()
             .map(|&(n, mass, cx, cy)| {
-                let node = &sys.nodes[n];
+                let node = sys.node(n);
                 let cg = node.x + node.r() * Vector3::new(cx, cy, 0.0);
                 -mass * sys.gravity.dot(&cg)
             })
@@ -276,8 +276,8 @@ fn slider_crank_keeps_constraints() {
         worst_phi = worst_phi.max(c.phi.iter().fold(0.0, |m, v| m.max(v.abs())));
         let th = PI / 2.0 + omega * sys.t;
         let x = r * th.cos() + (l * l - r * r * th.sin().powi(2)).sqrt();
-        worst_x = worst_x.max((sys.nodes[slider].x.x - x).abs());
-        let power = sys.joint_reaction(0).1.z * omega;
+        worst_x = worst_x.max((sys.node(slider).x.x - x).abs());
+        let power = sys.joint_reaction(JointId::from_index(0)).1.z * omega;
         let e = energy(&sys);
         if k == start {
             e0 = e;

@@ -3,7 +3,7 @@
 
 use hhc::structure::statics::{solve_static, StaticOptions};
 use hhc::structure::verify::{cantilever, rotating_beam};
-use hhc::structure::{Force, Section, TimeFn, V6};
+use hhc::structure::{Force, JointId, Section, TimeFn, V6};
 use nalgebra::Vector3;
 
 /// Cantilever (L = 2, EI = 1e4) under a small uniform line load q in z: the root reaction is
@@ -23,11 +23,11 @@ fn line_load_reaction_and_tip_deflection() {
     })
     .unwrap();
     solve_static(&mut sys, &StaticOptions::default()).unwrap();
-    let (f, m) = sys.joint_reaction(0);
+    let (f, m) = sys.joint_reaction(JointId::from_index(0));
     // reaction applied to the beam root by the clamp: balances the load
     assert!((f.z + q * l).abs() < 1e-9 * q * l, "{f:?}");
     assert!((m.y - q * l * l / 2.0).abs() < 1e-6 * q * l * l, "{m:?}");
-    let w = sys.nodes[sys.beams[b].tip()].displacement().z;
+    let w = sys.node(sys.beam(b).tip()).displacement().z;
     let exact = q * l.powi(4) / (8.0 * ei);
     assert!((w - exact).abs() < 1e-5 * exact, "{w} vs {exact}");
     // internal shear at the stiffness points: the outboard part pulls the inboard one with
@@ -47,7 +47,7 @@ fn gravity_reaction_is_the_weight() {
     let (mut sys, _) = cantilever(2.0, 3, 4, sec).unwrap();
     sys.gravity = Vector3::new(0.0, 0.0, -9.81);
     solve_static(&mut sys, &StaticOptions::default()).unwrap();
-    let (f, _) = sys.joint_reaction(0);
+    let (f, _) = sys.joint_reaction(JointId::from_index(0));
     assert!((f.z - 3.0 * 2.0 * 9.81).abs() < 1e-9 * 58.86, "{f:?}");
 }
 
@@ -57,7 +57,7 @@ fn gravity_reaction_is_the_weight() {
 fn centrifugal_hub_reaction() {
     let omega = 6.0;
     let sys = rotating_beam(omega, false, 4.0, 4, 4).unwrap();
-    let (f, _) = sys.joint_reaction(0);
+    let (f, _) = sys.joint_reaction(JointId::from_index(0));
     let want = omega * omega / 2.0;
     eprintln!("hub reaction {f:?}, want -{want} in x");
     assert!((f.x + want).abs() < 1e-4 * want, "{f:?}");
@@ -74,7 +74,7 @@ fn steady_spin_is_kept_to_second_order() {
     let omega = 8.0;
     let run = |h: f64| {
         let mut sys = rotating_beam(omega, false, 4.0, 4, 4).unwrap();
-        let f0 = sys.joint_reaction(0).0.norm();
+        let f0 = sys.joint_reaction(JointId::from_index(0)).0.norm();
         let tip = sys.beams[0].tip();
         let mut int = hhc::structure::integrator::Integrator::new(0.9, h).unwrap();
         int.initialize(&mut sys).unwrap();
@@ -82,10 +82,10 @@ fn steady_spin_is_kept_to_second_order() {
         for _ in 0..n {
             int.step(&mut sys).unwrap();
         }
-        let ang = sys.nodes[tip].x.y.atan2(sys.nodes[tip].x.x);
+        let ang = sys.node(tip).x.y.atan2(sys.node(tip).x.x);
         (
             (ang - omega * sys.t).abs(),
-            (sys.joint_reaction(0).0.norm() - f0).abs() / f0,
+            (sys.joint_reaction(JointId::from_index(0)).0.norm() - f0).abs() / f0,
         )
     };
     let (a1, f1) = run(0.002);
@@ -121,10 +121,10 @@ fn line_load_hook_cantilever_closed_forms() {
         for _ in 0..3 {
             // Re-set the (possibly follower) load at the deformed state and solve again.
             let nodes = sys.nodes.clone();
-            sys.beams[b].set_line_load(&nodes, |p| f(p));
+            sys.beam_mut(b).set_line_load(&nodes, |p| f(p));
             solve_static(&mut sys, &StaticOptions::default()).unwrap();
         }
-        let tip = &sys.nodes[sys.beams[b].tip()];
+        let tip = &sys.node(sys.beam(b).tip());
         let rot = (tip.q * tip.q0.inverse()).scaled_axis();
         (tip.displacement(), rot, sys)
     };
@@ -303,7 +303,7 @@ fn loads_refreshed_per_iteration_act_as_damping() {
         }
         let damp = move |sys: &mut System| -> Result<(), StructureError> {
             let nodes = sys.nodes.clone();
-            sys.beams[bi].set_line_load(&nodes, |p| {
+            sys.beam_mut(bi).set_line_load(&nodes, |p| {
                 let mut q = V6::zeros();
                 q.fixed_rows_mut::<3>(0).copy_from(&(-c * p.velocity_m_s));
                 q

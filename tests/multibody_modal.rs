@@ -113,7 +113,7 @@ fn structural_damping_gives_stiffness_proportional_modal_damping() {
     .unwrap()
     .damping([mu; 6]);
     let bi = sys.add_beam(b).unwrap();
-    sys.clamp_to_ground(sys.beams[bi].nodes[0]).unwrap();
+    sys.clamp_to_ground(sys.beam(bi).nodes[0]).unwrap();
     let lin = hhc::structure::modal::linearize(&sys, None);
     let modes = hhc::structure::modal::modes(&sys, &lin, 6, None).unwrap();
     for m in &modes {

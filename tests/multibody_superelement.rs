@@ -21,7 +21,9 @@ use hhc::cms::{reduce, Csc, EigenOptions, Method};
 use hhc::structure::integrator::Integrator;
 use hhc::structure::modal::{linearize, modes};
 use hhc::structure::statics::{solve_static, StaticOptions};
-use hhc::structure::{BeamBuilder, Force, RigidBody, Section, SectionTable, System, TimeFn};
+use hhc::structure::{
+    BeamBuilder, Force, JointId, NodeId, RigidBody, Section, SectionTable, System, TimeFn,
+};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -31,7 +33,7 @@ fn section() -> Section {
     Section::uncoupled(1e8, 4e7, 4e7, 1e5, 2e5, 5e5, 10.0, 0.01, 0.02)
 }
 
-fn beam(sys: &mut System, root: Option<usize>) -> (Vec<usize>, usize) {
+fn beam(sys: &mut System, root: Option<NodeId>) -> (Vec<NodeId>, NodeId) {
     let mut b = BeamBuilder::straight(
         Vector3::zeros(),
         Vector3::new(L, 0.0, 0.0),
@@ -46,7 +48,7 @@ fn beam(sys: &mut System, root: Option<usize>) -> (Vec<usize>, usize) {
         b = b.root_node(r);
     }
     let i = sys.add_beam(b).unwrap();
-    (sys.beams[i].nodes.clone(), sys.beams[i].tip())
+    (sys.beam(i).nodes.clone(), sys.beam(i).tip())
 }
 
 fn to_csc(a: &DMatrix<f64>) -> Csc {
@@ -64,7 +66,7 @@ fn to_csc(a: &DMatrix<f64>) -> Csc {
 }
 
 /// Full-order (free) M and K of the cantilever beam and its root and tip node indices.
-fn full_order() -> (DMatrix<f64>, DMatrix<f64>, usize, usize) {
+fn full_order() -> (DMatrix<f64>, DMatrix<f64>, NodeId, NodeId) {
     let mut sys = System::new();
     let (nodes, tip) = beam(&mut sys, None);
     let lin = linearize(&sys, None);
@@ -75,11 +77,11 @@ fn full_order() -> (DMatrix<f64>, DMatrix<f64>, usize, usize) {
     (lin.m, lin.k, nodes[0], tip)
 }
 
-fn cb(boundary_nodes: &[usize], n_modes: usize) -> hhc::cms::Reduction {
+fn cb(boundary_nodes: &[NodeId], n_modes: usize) -> hhc::cms::Reduction {
     let (m, k, _, _) = full_order();
     let boundary: Vec<usize> = boundary_nodes
         .iter()
-        .flat_map(|&n| 6 * n..6 * n + 6)
+        .flat_map(|&n| 6 * n.index()..6 * n.index() + 6)
         .collect();
     reduce(
         &to_csc(&k),
@@ -92,7 +94,7 @@ fn cb(boundary_nodes: &[usize], n_modes: usize) -> hhc::cms::Reduction {
     .unwrap()
 }
 
-fn clamp(sys: &mut System, node: usize) {
+fn clamp(sys: &mut System, node: NodeId) {
     sys.clamp_to_ground(node).unwrap();
 }
 
@@ -113,7 +115,7 @@ fn rel(a: f64, b: f64) -> f64 {
 fn clamped_and_free_superelement_reproduce_reduced_model() {
     let (_, _, root, _) = full_order();
     let red = cb(&[root], 10);
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0; 3])], &[]).unwrap();
+    let se = SuperElement::from_reduction(&red, &[(NodeId::from_index(0), [0.0; 3])], &[]).unwrap();
     let interior = se.interior_frequencies_hz.clone();
     // clamped boundary
     let mut sys = System::new();
@@ -163,7 +165,7 @@ fn clamped_and_free_superelement_reproduce_reduced_model() {
 }
 
 /// Body with a c.g. offset and a mast beam on the fuselage tip.
-fn payload(sys: &mut System, tip: usize) {
+fn payload(sys: &mut System, tip: NodeId) {
     sys.add_body(RigidBody {
         node: tip,
         mass: 20.0,
@@ -171,7 +173,7 @@ fn payload(sys: &mut System, tip: usize) {
         inertia_cg: Matrix3::from_diagonal(&Vector3::new(0.5, 0.8, 0.6)),
     })
     .unwrap();
-    let p = sys.nodes[tip].x0;
+    let p = sys.node(tip).x0;
     let b = BeamBuilder::straight(
         p,
         p + Vector3::new(0.0, 0.0, 1.0),
@@ -192,7 +194,15 @@ fn payload(sys: &mut System, tip: usize) {
 fn body_and_beam_on_superelement_fuselage_match_full_model() {
     let (_, _, root, tip) = full_order();
     let red = cb(&[root, tip], 12);
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0; 3]), (1, [L, 0.0, 0.0])], &[]).unwrap();
+    let se = SuperElement::from_reduction(
+        &red,
+        &[
+            (NodeId::from_index(0), [0.0; 3]),
+            (NodeId::from_index(1), [L, 0.0, 0.0]),
+        ],
+        &[],
+    )
+    .unwrap();
     let mut sys = System::new();
     let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
     let b = sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
@@ -222,7 +232,15 @@ fn tip_force_gives_full_order_static_flexibility() {
     let (m, k, root, tip) = full_order();
     let _ = m;
     let red = cb(&[root, tip], 4);
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0; 3]), (1, [L, 0.0, 0.0])], &[]).unwrap();
+    let se = SuperElement::from_reduction(
+        &red,
+        &[
+            (NodeId::from_index(0), [0.0; 3]),
+            (NodeId::from_index(1), [L, 0.0, 0.0]),
+        ],
+        &[],
+    )
+    .unwrap();
     let mut sys = System::new();
     let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
     let b = sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
@@ -241,17 +259,17 @@ fn tip_force_gives_full_order_static_flexibility() {
     solve_static(&mut sys, &StaticOptions::default()).unwrap();
     // full-order linear flexibility with the root fixed
     let n = k.nrows();
-    let free: Vec<usize> = (0..n).filter(|&d| d / 6 != root).collect();
+    let free: Vec<usize> = (0..n).filter(|&d| d / 6 != root.index()).collect();
     let kf = DMatrix::from_fn(free.len(), free.len(), |i, j| k[(free[i], free[j])]);
     let mut rhs = DVector::zeros(free.len());
     for c in 0..3 {
-        let i = free.iter().position(|&d| d == 6 * tip + c).unwrap();
+        let i = free.iter().position(|&d| d == 6 * tip.index() + c).unwrap();
         rhs[i] = force[c];
         rhs[i + 3] = moment[c];
     }
     let u = kf.lu().solve(&rhs).unwrap();
-    let it = free.iter().position(|&d| d == 6 * tip).unwrap();
-    let node = &sys.nodes[b];
+    let it = free.iter().position(|&d| d == 6 * tip.index()).unwrap();
+    let node = sys.node(b);
     let theta = hhc::structure::rotation::log_quat(&(node.q * node.q0.inverse()));
     let got: Vec<f64> = node
         .displacement()
@@ -269,7 +287,7 @@ fn tip_force_gives_full_order_static_flexibility() {
         );
     }
     // the clamp's reaction balances the load
-    let (fr, _) = sys.joint_reaction(0);
+    let (fr, _) = sys.joint_reaction(JointId::from_index(0));
     assert!((fr + force).norm() < 1e-8 * force.norm(), "reaction {fr}");
 }
 
@@ -279,7 +297,15 @@ fn gravity_on_superelement_is_carried_by_the_clamp() {
     // (m g L / 2) reach the clamp
     let (_, _, root, tip) = full_order();
     let red = cb(&[root, tip], 4);
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0; 3]), (1, [L, 0.0, 0.0])], &[]).unwrap();
+    let se = SuperElement::from_reduction(
+        &red,
+        &[
+            (NodeId::from_index(0), [0.0; 3]),
+            (NodeId::from_index(1), [L, 0.0, 0.0]),
+        ],
+        &[],
+    )
+    .unwrap();
     assert!(rel(se.rigid_translation_mass(2), 30.0) < 1e-10);
     let mut sys = System::new();
     let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
@@ -288,7 +314,7 @@ fn gravity_on_superelement_is_carried_by_the_clamp() {
     clamp(&mut sys, a);
     sys.gravity = Vector3::new(0.0, 0.0, -9.81);
     solve_static(&mut sys, &StaticOptions::default()).unwrap();
-    let (fr, mr) = sys.joint_reaction(0);
+    let (fr, mr) = sys.joint_reaction(JointId::from_index(0));
     let w = 30.0 * 9.81;
     assert!(
         (fr - Vector3::new(0.0, 0.0, w)).norm() < 1e-8 * w,
@@ -303,7 +329,8 @@ fn gravity_on_superelement_is_carried_by_the_clamp() {
 fn cantilever_se(zeta: &[f64]) -> (System, SuperElement) {
     let (_, _, root, _) = full_order();
     let red = cb(&[root], 6);
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0; 3])], zeta).unwrap();
+    let se =
+        SuperElement::from_reduction(&red, &[(NodeId::from_index(0), [0.0; 3])], zeta).unwrap();
     let mut sys = System::new();
     let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
     sys.add_superelement(se.clone()).unwrap();
@@ -316,15 +343,23 @@ fn undamped_energy_is_conserved_and_modal_damping_recovered() {
     // undamped: a tip (two-tie) model released from a tip velocity
     let (_, _, root, tip) = full_order();
     let red = cb(&[root, tip], 6);
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0; 3]), (1, [L, 0.0, 0.0])], &[]).unwrap();
+    let se = SuperElement::from_reduction(
+        &red,
+        &[
+            (NodeId::from_index(0), [0.0; 3]),
+            (NodeId::from_index(1), [L, 0.0, 0.0]),
+        ],
+        &[],
+    )
+    .unwrap();
     let f1 = se.interior_frequencies_hz[0];
     let mut sys = System::new();
     let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
     let b = sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
     sys.add_superelement(se).unwrap();
     clamp(&mut sys, a);
-    sys.nodes[b].v[2] = 0.01;
-    sys.nodes[b].v[1] = 0.005;
+    sys.node_mut(b).v[2] = 0.01;
+    sys.node_mut(b).v[1] = 0.005;
     let mut int = Integrator::new(1.0, 1.0 / (40.0 * f1)).unwrap();
     int.initialize(&mut sys).unwrap();
     let e0 = sys.kinetic_energy() + sys.superelement_strain_energy();
@@ -405,14 +440,16 @@ fn bad_superelement_ties_are_rejected() {
     let mut sys = System::new();
     sys.add_node(Vector3::new(1.0, 0.0, 0.0), Matrix3::identity());
     // position mismatch
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0; 3])], &[]).unwrap();
+    let se = SuperElement::from_reduction(&red, &[(NodeId::from_index(0), [0.0; 3])], &[]).unwrap();
     let e = sys.add_superelement(se).unwrap_err().to_string();
     assert!(e.contains("tie 0"), "{e}");
     // missing node
-    let se = SuperElement::from_reduction(&red, &[(3, [0.0; 3])], &[]).unwrap();
+    let se = SuperElement::from_reduction(&red, &[(NodeId::from_index(3), [0.0; 3])], &[]).unwrap();
     assert!(sys.add_superelement(se).is_err());
     // wrong matrix size
-    let mut se = SuperElement::from_reduction(&red, &[(0, [1.0, 0.0, 0.0])], &[]).unwrap();
+    let mut se =
+        SuperElement::from_reduction(&red, &[(NodeId::from_index(0), [1.0, 0.0, 0.0])], &[])
+            .unwrap();
     se.damping = DMatrix::zeros(3, 3);
     let e = sys.add_superelement(se).unwrap_err().to_string();
     assert!(e.contains("damping"), "{e}");
@@ -448,7 +485,8 @@ damping_ratio = [0.03]
     let m = ModelFile::parse(text, "model.toml").unwrap();
     let (sys, _) = m.build_in(dir.path()).unwrap();
     assert_eq!(sys.superelements.len(), 1);
-    let se = SuperElement::from_reduction(&red, &[(0, [0.0; 3])], &[0.03]).unwrap();
+    let se =
+        SuperElement::from_reduction(&red, &[(NodeId::from_index(0), [0.0; 3])], &[0.03]).unwrap();
     let lin = linearize(&sys, None);
     let ms = modes(&sys, &lin, 4, None).unwrap();
     for (i, md) in ms.iter().enumerate() {

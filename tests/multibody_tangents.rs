@@ -3,7 +3,10 @@
 //! spring-damper / revolute-spring / follower-load tangents.
 
 use hhc::structure::assembly::{constraint_outputs, element_outputs};
-use hhc::structure::{DamperLaw, Force, Joint, JointKind, System, TimeFn};
+use hhc::structure::{DamperLaw, Force, Joint, JointKind, NodeId, System, TimeFn};
+
+const N0: NodeId = NodeId::from_index(0);
+const N1: NodeId = NodeId::from_index(1);
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// Two nodes in general orientations, moved and rotated away from their reference, with velocities.
@@ -56,12 +59,12 @@ fn joint_jacobians_and_hessians_match_finite_differences() {
         for kind in kinds() {
             let mut sys = two_nodes();
             let axes = hhc::structure::rotation::exp(&Vector3::new(0.3, 0.2, -0.5));
-            let na = if ground { None } else { Some(0) };
+            let na = if ground { None } else { Some(N0) };
             let j = Joint::new(
                 &sys,
                 kind.clone(),
                 na,
-                1,
+                N1,
                 Vector3::new(0.5, 0.25, 0.05),
                 axes,
             )
@@ -121,9 +124,9 @@ fn joint_jacobians_and_hessians_match_finite_differences() {
 fn force_element_tangents_match_finite_differences() {
     let mut sys = two_nodes();
     sys.add_force(Force::SpringDamper {
-        node_a: Some(0),
+        node_a: Some(N0),
         offset_a: Vector3::new(0.1, -0.2, 0.05),
-        node_b: 1,
+        node_b: N1,
         offset_b: Vector3::new(-0.1, 0.1, 0.2),
         k: 300.0,
         length0: Some(0.7),
@@ -136,7 +139,7 @@ fn force_element_tangents_match_finite_differences() {
     })
     .unwrap();
     sys.add_force(Force::PointLoad {
-        node: 1,
+        node: N1,
         force: Vector3::new(1.0, 2.0, -3.0),
         moment: Vector3::new(0.5, 0.0, 1.0),
         follower: true,
@@ -150,8 +153,8 @@ fn force_element_tangents_match_finite_differences() {
             damping: 3.0,
             angle: None,
         },
-        Some(0),
-        1,
+        Some(N0),
+        N1,
         Vector3::new(0.5, 0.2, 0.0),
         Matrix3::identity(),
     )

@@ -213,7 +213,7 @@ fn stiff_blade_lifting_line_is_the_rigid_blade() {
         let mut worst = 0.0f64;
         for (k, b) in r.rotor.blades.iter().enumerate() {
             let sys = &r.rotor.system;
-            let pts = sys.beams[b.beam].load_points(&sys.nodes);
+            let pts = sys.beam(b.beam).load_points(&sys.nodes);
             let (p0, t0) = (pts[0].position_m, pts[0].frame.column(0).into_owned());
             for j in 0..nt {
                 let x = nalgebra::Vector3::from(ll[k * nt + j]);

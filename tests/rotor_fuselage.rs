@@ -68,7 +68,7 @@ fn aero_thrust(r: &AeroelasticRotor) -> f64 {
     let sys = &r.rotor.system;
     let mut t = 0.0;
     for b in &r.rotor.blades {
-        let beam = &sys.beams[b.beam];
+        let beam = sys.beam(b.beam);
         for (lp, f) in beam.load_points(&sys.nodes).iter().zip(beam.line_loads()) {
             t += lp.weight_m * f[2];
         }
@@ -244,7 +244,7 @@ fn mounted_rotor_bounces_at_sqrt_k_over_total_mass() {
     let base = rs.fuselage.as_ref().unwrap().base_node;
     for (i, n) in rs.system.nodes.iter_mut().enumerate() {
         n.v.fill(0.0);
-        if i != base {
+        if i != base.index() {
             n.v[2] = 1.0;
         }
     }

@@ -7,6 +7,7 @@ mod common;
 use hhc::model::rotor::RotorModel;
 use hhc::rotor::{fan, RotorStructure, SwashplateKinematics};
 use hhc::structure::integrator::{GenAlpha, Integrator};
+use hhc::structure::NodeId;
 use std::f64::consts::PI;
 
 fn uh60a() -> RotorModel {
@@ -231,7 +232,7 @@ fn the_start_spins_rigidly_with_collective_and_feathers_with_the_cyclic() {
     let omega = m.omega_rad_s;
     let (mut dv, mut dw, mut vmax) = (0.0f64, 0.0f64, 0.0f64);
     for (i, n) in r.system.nodes.iter().enumerate() {
-        if r.nonrotating_nodes.contains(&i) {
+        if r.nonrotating_nodes.contains(&NodeId::from_index(i)) {
             continue;
         }
         let rigid = nalgebra::Vector3::z().cross(&n.x) * omega;
@@ -251,7 +252,7 @@ fn the_start_spins_rigidly_with_collective_and_feathers_with_the_cyclic() {
     r.set_servo_strokes(0.0, u, 0.0, u);
     r.initialize(&integ).unwrap();
     let fj = r.blades[0].feathering_joint;
-    let rate = r.system.joints[fj].revolute_angle(&r.system).1;
+    let rate = r.system.joint(fj).revolute_angle(&r.system).1;
     let eps = 1e-3 / omega;
     let pitch_at = |t: f64| {
         let mut s = RotorStructure::build(&m).unwrap();
@@ -308,7 +309,7 @@ fn the_tilted_swashplate_turns_at_the_hubs_rate() {
     let (mut lo, mut hi, mut tilt) = (f64::MAX, f64::MIN, 0.0f64);
     for _ in 0..steps {
         integ.step(&mut r.system).unwrap();
-        let n = &r.system.nodes[rs];
+        let n = r.system.node(rs);
         let normal = n.r().column(2).into_owned();
         let w = nalgebra::Vector3::new(n.v[3], n.v[4], n.v[5]).dot(&normal);
         lo = lo.min(w);

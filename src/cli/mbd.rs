@@ -121,7 +121,7 @@ fn run_time(a: MbdArgs) -> anyhow::Result<i32> {
     let row = |sys: &System| -> Vec<f64> {
         let mut r = vec![sys.t];
         for n in &m.output.nodes {
-            let nd = &sys.nodes[names.nodes[n]];
+            let nd = sys.node(names.nodes[n]);
             let rv = rotation::log_quat(&(nd.q * nd.q0.inverse()));
             r.extend(
                 nd.x.iter()
@@ -135,7 +135,7 @@ fn run_time(a: MbdArgs) -> anyhow::Result<i32> {
         }
         for sp in &m.output.springs {
             r.push(
-                sys.forces[names.forces[sp]]
+                sys.force(names.forces[sp])
                     .spring_force(sys)
                     .unwrap_or(f64::NAN),
             );

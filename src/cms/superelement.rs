@@ -35,7 +35,7 @@
 
 use super::reduce::Reduction;
 use super::CmsError;
-use crate::structure::StructureError;
+use crate::structure::{NodeId, StructureError};
 use nalgebra::DVector;
 
 pub use crate::structure::superelement::{BoundaryTie, SuperElement};
@@ -47,7 +47,7 @@ impl SuperElement {
     /// same for all).
     pub fn from_reduction(
         red: &Reduction,
-        ties: &[(usize, [f64; 3])],
+        ties: &[(NodeId, [f64; 3])],
         zeta: &[f64],
     ) -> Result<Self, CmsError> {
         let nb = red.n_boundary();

@@ -281,7 +281,7 @@ impl AeroelasticRotor {
         let rr = m.radius_m;
         let mut stations = Vec::with_capacity(m.blades);
         for b in &rotor.blades {
-            let beam = &rotor.system.beams[b.beam];
+            let beam = rotor.system.beam(b.beam);
             let pts = beam.load_points(&rotor.system.nodes);
             let (s0, s1) = b.aero_span_m;
             let mut v = Vec::new();
@@ -585,7 +585,7 @@ fn section_loads(
     let mut records = Vec::with_capacity(blades.len());
     let mut power = 0.0;
     for (k, b) in blades.iter().enumerate() {
-        let pts = sys.beams[b.beam].load_points(&sys.nodes);
+        let pts = sys.beam(b.beam).load_points(&sys.nodes);
         let mut loads = vec![V6::zeros(); pts.len()];
         let mut rec = Vec::with_capacity(stations[k].len());
         for (i, st) in stations[k].iter().enumerate() {
@@ -636,7 +636,8 @@ fn section_loads(
             });
         }
         let mut it = loads.into_iter();
-        sys.beams[b.beam].set_line_load(&sys.nodes, |_| it.next().unwrap_or_else(V6::zeros));
+        sys.beams[b.beam.index()]
+            .set_line_load(&sys.nodes, |_| it.next().unwrap_or_else(V6::zeros));
         records.push(rec);
     }
     // the beams scale their line loads by the load factor (ramp-on); so do the inflow forcing

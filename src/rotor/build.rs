@@ -48,8 +48,8 @@ use crate::model::parts::{LagDamper, Parts};
 use crate::model::rotor::RotorModel;
 use crate::structure::statics::{solve_static, StaticOptions};
 use crate::structure::{
-    BeamBuilder, DamperLaw, Force, Joint, JointKind, NodeId, RigidBody, SectionTable, System,
-    TimeFn,
+    BeamBuilder, BeamId, DamperLaw, Force, ForceId, Joint, JointId, JointKind, NodeId, RigidBody,
+    SectionTable, System, TimeFn,
 };
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
@@ -59,17 +59,17 @@ pub struct BladeHandles {
     /// Azimuth offset of the blade from blade 1, `2 pi (k-1)/N` (rad).
     pub azimuth_offset_rad: f64,
     /// Beam index (the elastic blade, root at the lag hinge).
-    pub beam: usize,
+    pub beam: BeamId,
     /// Flap hinge joint (revolute; its angle is the flap angle, positive up).
-    pub flap_joint: usize,
+    pub flap_joint: JointId,
     /// Lag hinge joint (revolute; its angle is the lag angle, positive lagging back).
-    pub lag_joint: usize,
+    pub lag_joint: JointId,
     /// Feathering hinge joint (revolute; its angle is the pitch, positive nose up).
-    pub feathering_joint: usize,
+    pub feathering_joint: JointId,
     /// Lag damper force element (spring-damper), if the model has one.
-    pub damper_force: Option<usize>,
+    pub damper_force: Option<ForceId>,
     /// Pitch link force element (spring-damper).
-    pub pitch_link_force: usize,
+    pub pitch_link_force: ForceId,
     /// Aerodynamic span along the beam (arc length from the beam root, m): root cut-out to tip.
     pub aero_span_m: (f64, f64),
     /// Radius of the beam root (m), so that `r = root_radius_m + s` on the undeformed blade.
@@ -86,9 +86,9 @@ pub struct RotorStructure {
     /// Hub node (at the hub centre).
     pub hub_node: NodeId,
     /// Shaft drive joint (revolute to the ground, prescribed angle Omega t).
-    pub drive_joint: usize,
+    pub drive_joint: JointId,
     /// Servo actuator joints (prismatic, prescribed stroke), order F, L, A.
-    pub servo_joints: [usize; 3],
+    pub servo_joints: [JointId; 3],
     /// Rotating swashplate node.
     pub rotating_swashplate_node: NodeId,
     /// Non-rotating swashplate node.
@@ -174,7 +174,7 @@ fn arm_frame(psi: f64) -> Matrix3<f64> {
 
 /// Body-frame offset of the global point `p` on `node` (reference configuration).
 fn body_offset(sys: &System, node: NodeId, p: Vector3<f64>) -> Vector3<f64> {
-    let n = &sys.nodes[node];
+    let n = sys.node(node);
     n.r().transpose() * (p - n.x)
 }
 
@@ -256,7 +256,7 @@ fn add_shaft(
     p: &Parts,
     omega: f64,
     base: Option<NodeId>,
-) -> Result<(NodeId, usize), RotorError> {
+) -> Result<(NodeId, JointId), RotorError> {
     let hub = sys.add_node(Vector3::zeros(), Matrix3::identity());
     let i = p.shaft.hub_inertia_kg_m2;
     sys.add_body(RigidBody {
@@ -320,7 +320,7 @@ fn add_blade(
     .span_offset(r0)
     .damping([b.damping_s; 6]);
     let beam = sys.add_beam(builder)?;
-    let root = sys.beams[beam].nodes[0];
+    let root = sys.beam(beam).nodes[0];
     let h = p.hinges;
     // Flap: axis -e_t (positive = tip up); lag: axis -z (positive = lagging back);
     // feathering: axis e_r (positive = leading edge up).
@@ -471,9 +471,9 @@ impl RotorStructure {
         let j = Joint::new(&sys, JointKind::Spherical, Some(link), nrs, foot, id)?;
         sys.add_joint(j)?;
         // Servos.
-        let mut servo_joints = [0; 3];
+        let mut servo_joints = Vec::with_capacity(3);
         let mut nonrotating_nodes = vec![nrs, arm, link];
-        for (k, sj) in servo_joints.iter_mut().enumerate() {
+        for k in 0..3 {
             let a = kinematics.servo_azimuth_rad(k, m);
             let top = zc + Vector3::new(a.cos(), a.sin(), 0.0) * p.servos.radius_m;
             let base = top - Vector3::z() * p.servos.length_m;
@@ -491,12 +491,13 @@ impl RotorStructure {
                 top,
                 id,
             )?;
-            *sj = sys.add_joint(j)?;
+            servo_joints.push(sys.add_joint(j)?);
             let j = Joint::new(&sys, JointKind::Spherical, Some(np), nrs, top, id)?;
             sys.add_joint(j)?;
             nonrotating_nodes.extend([nb, np]);
         }
         nonrotating_nodes.extend(fuselage.iter().flat_map(|f| f.tie_nodes.clone()));
+        let servo_joints: [JointId; 3] = servo_joints.try_into().expect("three servos");
         Ok(Self {
             system: sys,
             blades,
@@ -523,7 +524,7 @@ impl RotorStructure {
             } else {
                 TimeFn::Constant(s1_m[k])
             };
-            self.system.joints[j].kind = JointKind::Prismatic {
+            self.system.joint_mut(j).kind = JointKind::Prismatic {
                 displacement: Some(f),
             };
         }
@@ -532,13 +533,12 @@ impl RotorStructure {
     /// The prescribed servo strokes (m) at the system's current time.
     pub fn servo_strokes_m(&self) -> [f64; 3] {
         let t = self.system.t;
-        self.servo_joints
-            .map(|j| match &self.system.joints[j].kind {
-                JointKind::Prismatic {
-                    displacement: Some(f),
-                } => f.value(t),
-                _ => 0.0,
-            })
+        self.servo_joints.map(|j| match &self.system.joint(j).kind {
+            JointKind::Prismatic {
+                displacement: Some(f),
+            } => f.value(t),
+            _ => 0.0,
+        })
     }
 
     /// Force and moment the rotor applies to the shaft at the hub centre, frame H:
@@ -556,7 +556,8 @@ impl RotorStructure {
 
     /// Blade-1 azimuth (rad): the drive angle `Omega t`.
     pub fn azimuth_rad(&self) -> f64 {
-        self.system.joints[self.drive_joint]
+        self.system
+            .joint(self.drive_joint)
             .revolute_angle(&self.system)
             .0
             .rem_euclid(2.0 * std::f64::consts::PI)
@@ -570,25 +571,25 @@ impl RotorStructure {
     /// Blade `k`'s flap angle (rad, up) at the flap hinge.
     pub fn blade_flap_rad(&self, k: usize) -> f64 {
         let j = self.blades[k].flap_joint;
-        self.system.joints[j].revolute_angle(&self.system).0
+        self.system.joint(j).revolute_angle(&self.system).0
     }
 
     /// Blade `k`'s lag angle (rad, lagging back) at the lag hinge.
     pub fn blade_lag_rad(&self, k: usize) -> f64 {
         let j = self.blades[k].lag_joint;
-        self.system.joints[j].revolute_angle(&self.system).0
+        self.system.joint(j).revolute_angle(&self.system).0
     }
 
     /// Blade `k`'s pitch-link axial force (N, tension positive).
     pub fn pitch_link_force_n(&self, k: usize) -> f64 {
-        let f = &self.system.forces[self.blades[k].pitch_link_force];
+        let f = self.system.force(self.blades[k].pitch_link_force);
         f.spring_force(&self.system).unwrap_or(0.0)
     }
 
     /// Blade `k`'s lag damper force (N, tension positive) and stroke (m, extension from the
     /// reference length), `None` without a damper.
     pub fn damper_force_and_stroke(&self, k: usize) -> Option<(f64, f64)> {
-        let f = &self.system.forces[self.blades[k].damper_force?];
+        let f = self.system.force(self.blades[k].damper_force?);
         let (l, _) = f.spring_state(&self.system)?;
         let l0 = match f {
             Force::SpringDamper {
@@ -599,10 +600,10 @@ impl RotorStructure {
                 ..
             } => {
                 let pa = node_a.map_or(*offset_a, |n| {
-                    let nd = &self.system.nodes[n];
+                    let nd = self.system.node(n);
                     nd.x0 + nd.q0 * offset_a
                 });
-                let nd = &self.system.nodes[*node_b];
+                let nd = self.system.node(*node_b);
                 (nd.x0 + nd.q0 * offset_b - pa).norm()
             }
             _ => l,
@@ -634,7 +635,7 @@ impl RotorStructure {
 }
 
 fn blade_pitch(sys: &System, b: &BladeHandles) -> f64 {
-    sys.joints[b.feathering_joint].revolute_angle(sys).0
+    sys.joint(b.feathering_joint).revolute_angle(sys).0
 }
 
 impl IsolatedBlade {

@@ -71,7 +71,7 @@ pub(super) fn add_fuselage(sys: &mut System, f: &Fuselage) -> Result<FuselageHan
     let tie_nodes: Vec<NodeId> = (0..f.boundary_nodes)
         .map(|_| sys.add_node(p, Matrix3::identity()))
         .collect();
-    let ties: Vec<(usize, [f64; 3])> = tie_nodes.iter().map(|&n| (n, f.shaft_base_m)).collect();
+    let ties: Vec<(NodeId, [f64; 3])> = tie_nodes.iter().map(|&n| (n, f.shaft_base_m)).collect();
     let se = SuperElement::from_matrices(m, k, &ties, &f.damping_ratio).map_err(|e| input(f, e))?;
     let superelement = sys.add_superelement(se).map_err(|e| input(f, e))?;
     Ok(FuselageHandles {
@@ -93,7 +93,7 @@ impl FuselageHandles {
         solve: impl FnOnce(&mut System) -> Result<T, RotorError>,
     ) -> Result<T, RotorError> {
         for &n in &self.tie_nodes {
-            let nd = &mut sys.nodes[n];
+            let nd = sys.node_mut(n);
             nd.x = nd.x0;
             nd.q = nd.q0;
             nd.v = V6::zeros();
@@ -108,15 +108,19 @@ impl FuselageHandles {
         }
         let (nj, nl) = (sys.joints.len(), sys.lambda.len());
         let mut res = Ok(());
+        let mut clamps = Vec::with_capacity(self.tie_nodes.len());
         for &n in &self.tie_nodes {
-            if let Err(e) = sys.clamp_to_ground(n) {
-                res = Err(RotorError::from(e));
-                break;
+            match sys.clamp_to_ground(n) {
+                Ok(j) => clamps.push(j),
+                Err(e) => {
+                    res = Err(RotorError::from(e));
+                    break;
+                }
             }
         }
         let out = res.and_then(|_| solve(sys));
         if out.is_ok() {
-            let (f, m) = sys.joint_reaction(nj + self.tie_index());
+            let (f, m) = sys.joint_reaction(clamps[self.tie_index()]);
             // the clamp's reaction on the base, minus: the load the rotor puts on the base
             self.start_base_load = [-f.x, -f.y, -f.z, -m.x, -m.y, -m.z];
         }
@@ -140,14 +144,14 @@ impl FuselageHandles {
         f: Vector3<f64>,
         m: Vector3<f64>,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        let rt = sys.nodes[self.base_node].r().transpose();
+        let rt = sys.node(self.base_node).r().transpose();
         (rt * f, rt * m)
     }
 
     /// Displacement (m) and rotation vector (rad) of the shaft base from its reference, global
     /// axes: the fuselage's motion at the rotor.
     pub fn base_motion(&self, sys: &System) -> ([f64; 3], [f64; 3]) {
-        let n = &sys.nodes[self.base_node];
+        let n = sys.node(self.base_node);
         let u = n.x - n.x0;
         let th = crate::structure::rotation::log_quat(&(n.q * n.q0.inverse()));
         ([u.x, u.y, u.z], [th.x, th.y, th.z])

@@ -100,7 +100,7 @@ impl AeroelasticRotor {
         let mut damper_power = 0.0;
         for k in 0..blades {
             if let Some(fi) = r.blades[k].damper_force {
-                let f = &r.system.forces[fi];
+                let f = r.system.force(fi);
                 if let (Some(force), Some((_, rate))) =
                     (f.spring_force(&r.system), f.spring_state(&r.system))
                 {
@@ -109,7 +109,7 @@ impl AeroelasticRotor {
             }
             // viscous hinge damping c (d angle / dt)^2 at the flap and lag hinges
             for j in [r.blades[k].flap_joint, r.blades[k].lag_joint] {
-                let joint = &r.system.joints[j];
+                let joint = r.system.joint(j);
                 if let crate::structure::JointKind::Revolute { damping, .. } = joint.kind {
                     let (_, rate) = joint.revolute_angle(&r.system);
                     damper_power += damping * rate * rate;

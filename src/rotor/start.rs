@@ -12,7 +12,7 @@ use super::build::RotorStructure;
 use super::error::RotorError;
 use crate::structure::integrator::Integrator;
 use crate::structure::statics::{solve_static, StaticOptions};
-use crate::structure::{DamperLaw, Force, JointKind, System};
+use crate::structure::{DamperLaw, Force, JointKind, NodeId, System};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
 /// Half-width of the central difference of the start's quasi-static relative motion, as a rotor
@@ -59,7 +59,7 @@ impl RotorStructure {
                 .zip(ahead.nodes.iter().zip(&behind.nodes))
                 .enumerate()
             {
-                let (v, w) = if self.nonrotating_nodes.contains(&i) {
+                let (v, w) = if self.nonrotating_nodes.contains(&NodeId::from_index(i)) {
                     let w = crate::structure::rotation::log_quat(&(a.q * b.q.inverse()));
                     ((a.x - b.x) / (2.0 * eps), w / (2.0 * eps))
                 } else {
@@ -121,11 +121,11 @@ impl RotorStructure {
     /// of the current time.
     fn turn_to_drive_angle(&mut self) {
         let sys = &self.system;
-        let target = match &sys.joints[self.drive_joint].kind {
+        let target = match &sys.joint(self.drive_joint).kind {
             JointKind::Revolute { angle: Some(f), .. } => f.value(sys.t),
             _ => return,
         };
-        let now = sys.joints[self.drive_joint].revolute_angle(sys).0;
+        let now = sys.joint(self.drive_joint).revolute_angle(sys).0;
         let d = (target - now + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
             - std::f64::consts::PI;
         if d.abs() < 1e-12 {
@@ -134,7 +134,7 @@ impl RotorStructure {
         let rz = *Rotation3::from_axis_angle(&Vector3::z_axis(), d).matrix();
         let mut dq = vec![0.0; 6 * sys.nodes.len()];
         for (i, n) in sys.nodes.iter().enumerate() {
-            if self.nonrotating_nodes.contains(&i) {
+            if self.nonrotating_nodes.contains(&NodeId::from_index(i)) {
                 continue;
             }
             let dx = rz * n.x - n.x;

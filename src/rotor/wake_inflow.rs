@@ -150,7 +150,7 @@ fn lifting_line(
 ) -> Vec<[f64; 3]> {
     let mut v = Vec::with_capacity(blades.len() * node_r_m.len());
     for b in blades {
-        let pts = sys.beams[b.beam].load_points(&sys.nodes);
+        let pts = sys.beam(b.beam).load_points(&sys.nodes);
         for (&r, &d) in node_r_m.iter().zip(qc_offset_m) {
             let s = r - b.root_radius_m;
             let x = interp(&pts, s, |p| p.position_m);
@@ -271,7 +271,7 @@ impl WakeInflow {
             .map_err(wake_err)?;
         let mut pts = Points::default();
         for (b, st) in blades.iter().zip(&self.stations) {
-            let lp = sys.beams[b.beam].load_points(&sys.nodes);
+            let lp = sys.beam(b.beam).load_points(&sys.nodes);
             for s in st {
                 pts.push(lp[s.point].position_m.into());
             }

@@ -17,7 +17,7 @@
 use super::contrib::ElemOut;
 use super::rigid::{inertia, RigidBody};
 use super::rotation::skew;
-use super::{NodeId, StructureError, System, V6};
+use super::{BeamId, NodeId, StructureError, System, V6};
 use nalgebra::{Matrix3, Vector3};
 
 /// A scalar function of time.
@@ -249,7 +249,7 @@ pub enum Force {
     /// Uniform line load on a beam (global, per unit length), times `scale(t)`.
     LineLoad {
         /// Beam index.
-        beam: usize,
+        beam: BeamId,
         /// `[force N/m; moment N m/m]`.
         load: V6,
         /// Time scaling.
@@ -265,7 +265,7 @@ fn point(
     match node {
         None => (*off, Vector3::zeros(), Vector3::zeros()),
         Some(n) => {
-            let nd = &sys.nodes[n];
+            let nd = sys.node(n);
             let po = nd.r() * off;
             let w = nd.v.fixed_rows::<3>(3).into_owned();
             (nd.x + po, po, nd.v.fixed_rows::<3>(0) + w.cross(&po))
@@ -289,7 +289,7 @@ impl Force {
         match self {
             Force::PointLoad { scale, .. } => scale.validate("point load scale"),
             Force::LineLoad { beam, scale, .. } => {
-                if *beam >= sys.beams.len() {
+                if beam.index() >= sys.beams.len() {
                     return Err(StructureError::Invalid(format!(
                         "line load: beam {beam} does not exist"
                     )));
@@ -361,8 +361,8 @@ impl Force {
                 scale,
             } => {
                 let s = scale.value(sys.t) * lf;
-                let mut o = ElemOut::new(vec![*node], false);
-                let r = sys.nodes[*node].r();
+                let mut o = ElemOut::new(vec![node.index()], false);
+                let r = sys.node(*node).r();
                 let (f, m) = if *follower {
                     (r * force * s, r * moment * s)
                 } else {
@@ -380,7 +380,7 @@ impl Force {
             }
             Force::LineLoad { beam, load, scale } => {
                 let q = load * (scale.value(sys.t) * lf);
-                sys.beams[*beam].uniform_load(&q)
+                sys.beam(*beam).uniform_load(&q)
             }
             Force::SpringDamper {
                 node_a,
@@ -414,13 +414,13 @@ impl Force {
                 let mut g: Vec<(f64, Vector3<f64>)> = Vec::new();
                 let mut w: Vec<Vector3<f64>> = Vec::new();
                 if let Some(a) = node_a {
-                    nodes.push(*a);
+                    nodes.push(a.index());
                     g.push((-1.0, poa));
-                    w.push(sys.nodes[*a].v.fixed_rows::<3>(3).into_owned());
+                    w.push(sys.node(*a).v.fixed_rows::<3>(3).into_owned());
                 }
-                nodes.push(*node_b);
+                nodes.push(node_b.index());
                 g.push((1.0, pob));
-                w.push(sys.nodes[*node_b].v.fixed_rows::<3>(3).into_owned());
+                w.push(sys.node(*node_b).v.fixed_rows::<3>(3).into_owned());
                 let mut o = ElemOut::new(nodes, false);
                 let gm = |po: &Vector3<f64>| {
                     let mut m = nalgebra::Matrix3x6::zeros();
@@ -466,15 +466,15 @@ fn rest_length(
 ) -> f64 {
     let pa = match na {
         None => *oa,
-        Some(n) => sys.nodes[n].x0 + sys.nodes[n].q0.to_rotation_matrix() * oa,
+        Some(n) => sys.node(n).x0 + sys.node(n).q0.to_rotation_matrix() * oa,
     };
-    let pb = sys.nodes[nb].x0 + sys.nodes[nb].q0.to_rotation_matrix() * ob;
+    let pb = sys.node(nb).x0 + sys.node(nb).q0.to_rotation_matrix() * ob;
     (pb - pa).norm()
 }
 
 /// Inertia and gravity of a rigid body.
 pub fn body_out(sys: &System, b: &RigidBody) -> ElemOut {
-    let nd = &sys.nodes[b.node];
+    let nd = sys.node(b.node);
     let (s, rho) = b.spatial(&nd.r());
     let io = inertia(
         b.mass,
@@ -484,7 +484,7 @@ pub fn body_out(sys: &System, b: &RigidBody) -> ElemOut {
         &nd.v.fixed_rows::<3>(3).into_owned(),
         &nd.vd.fixed_rows::<3>(3).into_owned(),
     );
-    let mut o = ElemOut::new(vec![b.node], false);
+    let mut o = ElemOut::new(vec![b.node.index()], false);
     let g = sys.gravity * sys.load_factor;
     let mut f = io.f;
     let fg = g * b.mass;

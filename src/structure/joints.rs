@@ -110,7 +110,8 @@ impl Joint {
         p: Vector3<f64>,
         axes: Matrix3<f64>,
     ) -> Result<Self, StructureError> {
-        if node_b >= sys.nodes.len() || node_a.is_some_and(|a| a >= sys.nodes.len()) {
+        if node_b.index() >= sys.nodes.len() || node_a.is_some_and(|a| a.index() >= sys.nodes.len())
+        {
             return Err(StructureError::Invalid(format!(
                 "joint: node {node_b} or {node_a:?} does not exist"
             )));
@@ -124,17 +125,17 @@ impl Joint {
         let (offset_a, frame_a) = match node_a {
             None => (p, axes),
             Some(a) => {
-                let r = sys.nodes[a].q0.to_rotation_matrix().into_inner();
-                (r.transpose() * (p - sys.nodes[a].x0), r.transpose() * axes)
+                let r = sys.node(a).q0.to_rotation_matrix().into_inner();
+                (r.transpose() * (p - sys.node(a).x0), r.transpose() * axes)
             }
         };
-        let rb = sys.nodes[node_b].q0.to_rotation_matrix().into_inner();
+        let rb = sys.node(node_b).q0.to_rotation_matrix().into_inner();
         Ok(Self {
             kind,
             node_a,
             node_b,
             offset_a,
-            offset_b: rb.transpose() * (p - sys.nodes[node_b].x0),
+            offset_b: rb.transpose() * (p - sys.node(node_b).x0),
             frame_a,
             frame_b: rb.transpose() * axes,
             d0: 0.0,
@@ -189,9 +190,9 @@ impl Joint {
     fn kin(&self, sys: &System) -> Kin {
         let (xa, ra) = match self.node_a {
             None => (Vector3::zeros(), Matrix3::identity()),
-            Some(a) => (sys.nodes[a].x, sys.nodes[a].r()),
+            Some(a) => (sys.node(a).x, sys.node(a).r()),
         };
-        let nb = &sys.nodes[self.node_b];
+        let nb = sys.node(self.node_b);
         let rb = nb.r();
         Kin {
             xa,
@@ -272,9 +273,9 @@ impl Joint {
         let dof = |blk: usize, i: usize| -> Option<usize> {
             // blk: 0 = x_A, 1 = phi_A, 2 = x_B, 3 = phi_B
             if blk < 2 {
-                self.node_a.map(|a| 6 * a + 3 * blk + i)
+                self.node_a.map(|a| 6 * a.index() + 3 * blk + i)
             } else {
-                Some(6 * self.node_b + 3 * (blk - 2) + i)
+                Some(6 * self.node_b.index() + 3 * (blk - 2) + i)
             }
         };
         for (i, (phi, j, h)) in eqs.into_iter().enumerate() {
@@ -318,9 +319,9 @@ impl Joint {
         let (al, g) = self.angle(&k);
         let wa = self
             .node_a
-            .map(|a| sys.nodes[a].v.fixed_rows::<3>(3).into_owned())
+            .map(|a| sys.node(a).v.fixed_rows::<3>(3).into_owned())
             .unwrap_or_default();
-        let wb = sys.nodes[self.node_b].v.fixed_rows::<3>(3).into_owned();
+        let wb = sys.node(self.node_b).v.fixed_rows::<3>(3).into_owned();
         (al, g.dot(&(wb - wa)))
     }
 
@@ -346,10 +347,10 @@ impl Joint {
         let mut nodes = Vec::new();
         let mut sg = Vec::new();
         if let Some(a) = self.node_a {
-            nodes.push(a);
+            nodes.push(a.index());
             sg.push(-1.0);
         }
-        nodes.push(self.node_b);
+        nodes.push(self.node_b.index());
         sg.push(1.0);
         let mut o = ElemOut::new(nodes, false);
         let ggt = g * g.transpose();
@@ -377,7 +378,7 @@ impl Joint {
         };
         self.eval(sys, sys.t, &vec![0.0; lam.len()], 0, &mut c);
         let nn = sys.nodes.len();
-        let b0 = 6 * self.node_b;
+        let b0 = 6 * self.node_b.index();
         let mut f = Vector3::zeros();
         let mut m = Vector3::zeros();
         for &(r, d, v) in &c.jac {

@@ -29,14 +29,21 @@
 //! - [`superelement`]: a CMS-reduced linear structure (fuselage) tied to multibody nodes, its
 //!   modal coordinates extra unknowns after the multipliers.
 //! - [`model_toml`]: the TOML model format (`docs/multibody.md`).
+//! - [`handle`]: the typed handles [`NodeId`], [`BeamId`], [`BodyId`], [`JointId`], [`ForceId`].
 //!
-//! The programmatic builder is [`System`]: `add_node`, `add_beam`, `add_body`, `add_joint`,
-//! `add_force`, then [`integrator::Integrator::step`], [`System::joint_reaction`].
+//! The programmatic builder is [`System`]: [`System::add_node`], [`System::add_beam`],
+//! [`System::add_body`], [`System::add_joint`], [`System::add_force`] (and
+//! [`System::clamp_to_ground`]) return typed handles; [`System::node`], [`System::beam`],
+//! [`System::body`], [`System::joint`], [`System::force`] (and the `_mut` forms) read the items
+//! back. The elements name their nodes by [`NodeId`]. Then [`integrator::Integrator::step`],
+//! [`System::joint_reaction`], [`System::beam_resultants`]. The storage stays the public `Vec`s
+//! (`System::nodes`, ...), which the solvers walk by position.
 
 pub mod assembly;
 pub mod beam;
 pub mod contrib;
 pub mod forces;
+pub mod handle;
 pub mod integrator;
 pub mod joints;
 pub mod modal;
@@ -53,14 +60,12 @@ use nalgebra::{Matrix3, SVector, UnitQuaternion, Vector3};
 
 pub use beam::{Beam, BeamBuilder, Section, SectionTable};
 pub use forces::{DamperLaw, Force, TimeFn};
+pub use handle::{BeamId, BodyId, ForceId, JointId, NodeId};
 pub use joints::{Joint, JointKind};
 pub use rigid::RigidBody;
 
 /// 6-vector `[translation; rotation]`.
 pub type V6 = SVector<f64, 6>;
-
-/// Index of a node in a [`System`].
-pub type NodeId = usize;
 
 /// Errors of the multibody solver.
 #[derive(Debug, thiserror::Error)]
@@ -168,27 +173,27 @@ impl System {
             vd: V6::zeros(),
             a: V6::zeros(),
         });
-        self.nodes.len() - 1
+        NodeId::from_index(self.nodes.len() - 1)
     }
 
     /// Build a beam from `b` (its nodes are created, the first may be an existing node);
-    /// returns the beam index.
-    pub fn add_beam(&mut self, b: BeamBuilder) -> Result<usize, StructureError> {
+    /// returns its handle.
+    pub fn add_beam(&mut self, b: BeamBuilder) -> Result<BeamId, StructureError> {
         let beam = b.build(self)?;
         self.beams.push(beam);
-        Ok(self.beams.len() - 1)
+        Ok(BeamId::from_index(self.beams.len() - 1))
     }
 
-    /// Add a rigid body; returns its index.
-    pub fn add_body(&mut self, body: RigidBody) -> Result<usize, StructureError> {
+    /// Add a rigid body; returns its handle.
+    pub fn add_body(&mut self, body: RigidBody) -> Result<BodyId, StructureError> {
         self.check_node(body.node, "rigid body node")?;
         body.validate()?;
         self.bodies.push(body);
-        Ok(self.bodies.len() - 1)
+        Ok(BodyId::from_index(self.bodies.len() - 1))
     }
 
-    /// Add a joint; returns its index.
-    pub fn add_joint(&mut self, j: Joint) -> Result<usize, StructureError> {
+    /// Add a joint; returns its handle.
+    pub fn add_joint(&mut self, j: Joint) -> Result<JointId, StructureError> {
         if let Some(a) = j.node_a {
             self.check_node(a, "joint node_a")?;
         }
@@ -197,30 +202,83 @@ impl System {
         let n = j.n_equations();
         self.joints.push(j);
         self.lambda.extend(std::iter::repeat_n(0.0, n));
-        Ok(self.joints.len() - 1)
+        Ok(JointId::from_index(self.joints.len() - 1))
     }
 
     /// Clamp `node` to the ground at its reference position (a [`JointKind::Clamp`] with the
-    /// identity frame); returns the joint's index.
-    pub fn clamp_to_ground(&mut self, node: NodeId) -> Result<usize, StructureError> {
+    /// identity frame); returns the joint's handle.
+    pub fn clamp_to_ground(&mut self, node: NodeId) -> Result<JointId, StructureError> {
         self.check_node(node, "clamped node")?;
-        let p = self.nodes[node].x0;
+        let p = self.node(node).x0;
         let j = Joint::new(self, JointKind::Clamp, None, node, p, Matrix3::identity())?;
         self.add_joint(j)
     }
 
-    /// Add a force element; returns its index.
-    pub fn add_force(&mut self, f: Force) -> Result<usize, StructureError> {
+    /// Add a force element; returns its handle.
+    pub fn add_force(&mut self, f: Force) -> Result<ForceId, StructureError> {
         for n in f.nodes() {
             self.check_node(n, "force node")?;
         }
         f.validate(self)?;
         self.forces.push(f);
-        Ok(self.forces.len() - 1)
+        Ok(ForceId::from_index(self.forces.len() - 1))
     }
 
-    fn check_node(&self, n: NodeId, what: &str) -> Result<(), StructureError> {
-        if n >= self.nodes.len() {
+    /// Node `id`. Panics if the node does not exist (handles come from [`System::add_node`]).
+    pub fn node(&self, id: NodeId) -> &Node {
+        &self.nodes[id.index()]
+    }
+    /// Node `id`, mutable.
+    pub fn node_mut(&mut self, id: NodeId) -> &mut Node {
+        &mut self.nodes[id.index()]
+    }
+    /// Beam `id`.
+    pub fn beam(&self, id: BeamId) -> &Beam {
+        &self.beams[id.index()]
+    }
+    /// Beam `id`, mutable.
+    pub fn beam_mut(&mut self, id: BeamId) -> &mut Beam {
+        &mut self.beams[id.index()]
+    }
+    /// Rigid body `id`.
+    pub fn body(&self, id: BodyId) -> &RigidBody {
+        &self.bodies[id.index()]
+    }
+    /// Rigid body `id`, mutable.
+    pub fn body_mut(&mut self, id: BodyId) -> &mut RigidBody {
+        &mut self.bodies[id.index()]
+    }
+    /// Joint `id`.
+    pub fn joint(&self, id: JointId) -> &Joint {
+        &self.joints[id.index()]
+    }
+    /// Joint `id`, mutable.
+    pub fn joint_mut(&mut self, id: JointId) -> &mut Joint {
+        &mut self.joints[id.index()]
+    }
+    /// Force element `id`.
+    pub fn force(&self, id: ForceId) -> &Force {
+        &self.forces[id.index()]
+    }
+    /// Force element `id`, mutable.
+    pub fn force_mut(&mut self, id: ForceId) -> &mut Force {
+        &mut self.forces[id.index()]
+    }
+    /// Handles of all nodes, in order.
+    pub fn node_ids(&self) -> impl ExactSizeIterator<Item = NodeId> {
+        (0..self.nodes.len()).map(NodeId::from_index)
+    }
+    /// Handles of all joints, in order.
+    pub fn joint_ids(&self) -> impl ExactSizeIterator<Item = JointId> {
+        (0..self.joints.len()).map(JointId::from_index)
+    }
+    /// Handles of all beams, in order.
+    pub fn beam_ids(&self) -> impl ExactSizeIterator<Item = BeamId> {
+        (0..self.beams.len()).map(BeamId::from_index)
+    }
+
+    pub(crate) fn check_node(&self, n: NodeId, what: &str) -> Result<(), StructureError> {
+        if n.index() >= self.nodes.len() {
             return Err(StructureError::Invalid(format!(
                 "{what} {n} does not exist (the system has {} nodes)",
                 self.nodes.len()
@@ -269,16 +327,19 @@ impl System {
     /// Reaction of joint `j`: force (N) and moment (N m, about the joint point on node B) that
     /// the joint applies to node B's side, global components, from the current multipliers plus
     /// the joint's spring/damper. The load on node A's side is equal and opposite.
-    pub fn joint_reaction(&self, j: usize) -> (Vector3<f64>, Vector3<f64>) {
-        let off: usize = self.joints[..j].iter().map(|jj| jj.n_equations()).sum();
-        let jt = &self.joints[j];
+    pub fn joint_reaction(&self, j: JointId) -> (Vector3<f64>, Vector3<f64>) {
+        let off: usize = self.joints[..j.index()]
+            .iter()
+            .map(|jj| jj.n_equations())
+            .sum();
+        let jt = self.joint(j);
         let lam = &self.lambda[off..off + jt.n_equations()];
         jt.reaction(self, lam)
     }
 
     /// Internal resultants (force N, moment N m, global components) at each stiffness Gauss point
     /// of beam `b`, with the point's position: the load the outboard part applies to the inboard one.
-    pub fn beam_resultants(&self, b: usize) -> Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)> {
-        self.beams[b].resultants(&self.nodes)
+    pub fn beam_resultants(&self, b: BeamId) -> Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)> {
+        self.beam(b).resultants(&self.nodes)
     }
 }

@@ -129,7 +129,7 @@ mod tests {
         let c_b = Vector3::new(0.3, -0.1, 0.2);
         let j_b = Matrix3::new(1.0, 0.1, 0.0, 0.1, 2.0, -0.2, 0.0, -0.2, 1.5);
         let body = RigidBody {
-            node: 0,
+            node: NodeId::from_index(0),
             mass: m,
             cg: c_b,
             inertia_cg: j_b,

@@ -49,14 +49,14 @@
 
 use super::rotation::{log_quat, tangent_inv};
 use super::sparse::Triplets;
-use super::{StructureError, System};
+use super::{NodeId, StructureError, System};
 use nalgebra::{DMatrix, DVector, SymmetricEigen, Vector3};
 
 /// A boundary node tied to a multibody node.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoundaryTie {
-    /// Index of the multibody node.
-    pub mb_node: usize,
+    /// The multibody node.
+    pub mb_node: NodeId,
     /// Index of the first of this node's six coordinates in `q` (u_x, u_y, u_z, theta_x,
     /// theta_y, theta_z).
     pub first: usize,
@@ -90,7 +90,7 @@ impl SuperElement {
     pub fn from_matrices(
         mass: DMatrix<f64>,
         stiffness: DMatrix<f64>,
-        ties: &[(usize, [f64; 3])],
+        ties: &[(NodeId, [f64; 3])],
         zeta: &[f64],
     ) -> Result<Self, StructureError> {
         let n = mass.nrows();
@@ -313,7 +313,7 @@ impl System {
                 ));
             }
             covered[t.first..t.first + 6].fill(true);
-            let x0 = self.nodes[t.mb_node].x0;
+            let x0 = self.node(t.mb_node).x0;
             let p = Vector3::from(t.position_m);
             if (x0 - p).norm() > tol {
                 return bad(format!(
@@ -412,11 +412,11 @@ pub fn superelement_outputs(sys: &System) -> Vec<SeOut> {
         let mut rot_cols = Vec::new();
         let mut k = se.stiffness.clone();
         for t in &se.ties {
-            let node = &sys.nodes[t.mb_node];
+            let node = sys.node(t.mb_node);
             let theta = log_quat(&(node.q * node.q0.inverse()));
             let u = node.x - node.x0;
             for c in 0..6 {
-                dofs[t.first + c] = 6 * t.mb_node + c;
+                dofs[t.first + c] = 6 * t.mb_node.index() + c;
                 q[t.first + c] = if c < 3 { u[c] } else { theta[c - 3] };
                 qd[t.first + c] = node.v[c];
                 qdd[t.first + c] = node.vd[c];
@@ -427,7 +427,7 @@ pub fn superelement_outputs(sys: &System) -> Vec<SeOut> {
             let ti = tangent_inv(&theta);
             let cols = se.stiffness.columns(t.first + 3, 3) * ti;
             k.columns_mut(t.first + 3, 3).copy_from(&cols);
-            rot_cols.push((t.first + 3, t.mb_node));
+            rot_cols.push((t.first + 3, t.mb_node.index()));
         }
         for j in 0..se.n_modal {
             dofs[nb + j] = base + off + j;

@@ -22,7 +22,7 @@ use super::beam::{BeamBuilder, Section, SectionTable};
 use super::forces::{Force, TimeFn};
 use super::joints::{Joint, JointKind};
 use super::statics::{solve_static, StaticOptions};
-use super::{StructureError, System};
+use super::{BeamId, StructureError, System};
 use crate::verify::{Case, Check};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
@@ -46,7 +46,7 @@ pub fn cantilever(
     n_elem: usize,
     order: usize,
     sec: Section,
-) -> Result<(System, usize), StructureError> {
+) -> Result<(System, BeamId), StructureError> {
     let mut sys = System::new();
     let b = BeamBuilder::straight(
         Vector3::zeros(),
@@ -58,7 +58,7 @@ pub fn cantilever(
         |_| 0.0,
     )?;
     let bi = sys.add_beam(b)?;
-    sys.clamp_to_ground(sys.beams[bi].nodes[0])?;
+    sys.clamp_to_ground(sys.beam(bi).nodes[0])?;
     Ok((sys, bi))
 }
 
@@ -84,7 +84,7 @@ pub fn rollup(
         0.01,
     );
     let (mut sys, b) = cantilever(l, n_elem, order, sec)?;
-    let tip = sys.beams[b].tip();
+    let tip = sys.beam(b).tip();
     sys.add_force(Force::PointLoad {
         node: tip,
         force: Vector3::zeros(),
@@ -99,7 +99,7 @@ pub fn rollup(
             ..Default::default()
         },
     )?;
-    let x = sys.nodes[tip].x;
+    let x = sys.node(tip).x;
     Ok((x.x, x.z))
 }
 
@@ -167,8 +167,8 @@ pub fn bathe_bolourchi_load(
         )
     });
     let bi = sys.add_beam(b)?;
-    sys.clamp_to_ground(sys.beams[bi].nodes[0])?;
-    let tip = sys.beams[bi].tip();
+    sys.clamp_to_ground(sys.beam(bi).nodes[0])?;
+    let tip = sys.beam(bi).tip();
     sys.add_force(Force::PointLoad {
         node: tip,
         force: Vector3::new(0.0, 0.0, p),
@@ -183,7 +183,7 @@ pub fn bathe_bolourchi_load(
             ..Default::default()
         },
     )?;
-    let d = sys.nodes[tip].displacement();
+    let d = sys.node(tip).displacement();
     Ok(Vector3::new(d.y, d.z, d.x))
 }
 
@@ -238,7 +238,7 @@ pub fn rotating_beam(
     }
     let bi = sys.add_beam(b)?;
     if hinged {
-        let root = sys.beams[bi].nodes[0];
+        let root = sys.beam(bi).nodes[0];
         let axes = Matrix3::from_columns(&[Vector3::z(), Vector3::x(), Vector3::y()]);
         sys.add_joint(Joint::new(
             &sys,
@@ -460,7 +460,7 @@ pub fn demo_rotor(
             |_| 0.0,
         )?;
         let bi = sys.add_beam(b)?;
-        let root = sys.beams[bi].nodes[0];
+        let root = sys.beam(bi).nodes[0];
         // flap hinge: axis 3 along the tangential direction
         let axes = Matrix3::from_columns(&[Vector3::z(), dir, tan]);
         sys.add_joint(Joint::new(

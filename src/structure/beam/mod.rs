@@ -69,7 +69,8 @@ struct MPoint {
 
 #[derive(Debug, Clone)]
 struct Element {
-    nodes: Vec<NodeId>,
+    /// Positions of the element's nodes in the system's node list (the assembly's indices).
+    nodes: Vec<usize>,
     /// Stiffness-proportional damping coefficients (s), per strain component.
     mu: [f64; 6],
     kpts: Vec<KPoint>,
@@ -258,15 +259,16 @@ impl BeamBuilder {
                     *nodes.last().expect("previous element")
                 } else if k == 0 && e == 0 && self.root_node.is_some() {
                     let id = self.root_node.expect("checked");
-                    if id >= sys.nodes.len() {
+                    if id.index() >= sys.nodes.len() {
                         return Err(StructureError::Invalid(format!(
                             "beam: root node {id} does not exist"
                         )));
                     }
-                    if (sys.nodes[id].x0 - x).norm() > 1e-9 * self.length.max(1.0) {
+                    if (sys.node(id).x0 - x).norm() > 1e-9 * self.length.max(1.0) {
                         return Err(StructureError::Invalid(format!(
                             "beam: root node {id} at {:?} is not at the curve start {:?}",
-                            sys.nodes[id].x0, x
+                            sys.node(id).x0,
+                            x
                         )));
                     }
                     nodes.push(id);
@@ -276,8 +278,8 @@ impl BeamBuilder {
                     nodes.push(id);
                     id
                 };
-                en.push(id);
-                x0.push(sys.nodes[id].x0);
+                en.push(id.index());
+                x0.push(sys.node(id).x0);
             }
             let mut kpts = Vec::new();
             for (&xi, &w) in gk.iter().zip(&wk) {

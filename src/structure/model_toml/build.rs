@@ -271,7 +271,7 @@ impl ModelFile {
                 .transpose()?;
             let start = match (b.start, root) {
                 (Some(p), _) => v3(p),
-                (None, Some(r)) => sys.nodes[r].x0,
+                (None, Some(r)) => sys.node(r).x0,
                 (None, None) => return Err(err(format!("{what}: needs 'start' or 'root_node'"))),
             };
             let end = v3(b.end.ok_or_else(|| err(format!("{what}: needs 'end'")))?);
@@ -324,7 +324,7 @@ impl ModelFile {
             let bi = sys
                 .add_beam(builder)
                 .map_err(|e| err(format!("{what}: {e}")))?;
-            let bn = sys.beams[bi].nodes.clone();
+            let bn = sys.beam(bi).nodes.clone();
             for (k, &id) in bn.iter().enumerate() {
                 names.nodes.insert(format!("{}.{k}", b.name), id);
             }
@@ -350,7 +350,7 @@ impl ModelFile {
             let what = format!("joint '{}'", j.name);
             let nb = node_id(&names, &j.node_b, &what)?;
             let na = node_or_ground(&names, j.node_a.as_deref(), &what)?;
-            let p = j.point.map(v3).unwrap_or(sys.nodes[nb].x0);
+            let p = j.point.map(v3).unwrap_or(sys.node(nb).x0);
             let a3 = v3(j.axis3.unwrap_or([0.0, 0.0, 1.0]));
             let hint = j.axis1.map(v3).unwrap_or_else(|| {
                 if a3.x.abs() < 0.9 {
@@ -399,7 +399,7 @@ impl ModelFile {
             let mut ties = Vec::new();
             for n in &se.nodes {
                 let id = node_id(&names, n, &what)?;
-                let x = sys.nodes[id].x0;
+                let x = sys.node(id).x0;
                 ties.push((id, [x[0], x[1], x[2]]));
             }
             let dir = base.join(&se.dir);

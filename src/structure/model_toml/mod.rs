@@ -9,7 +9,7 @@
 //!
 //! This module holds the file's types; `build.rs` turns them into the solver's objects.
 
-use super::NodeId;
+use super::{BeamId, ForceId, JointId, NodeId};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -660,12 +660,12 @@ pub struct OutputSpec {
 pub struct Names {
     /// Node name -> id.
     pub nodes: BTreeMap<String, NodeId>,
-    /// Joint name -> index.
-    pub joints: BTreeMap<String, usize>,
-    /// Force name -> index.
-    pub forces: BTreeMap<String, usize>,
-    /// Beam name -> index.
-    pub beams: BTreeMap<String, usize>,
+    /// Joint name -> id.
+    pub joints: BTreeMap<String, JointId>,
+    /// Force name -> id.
+    pub forces: BTreeMap<String, ForceId>,
+    /// Beam name -> id.
+    pub beams: BTreeMap<String, BeamId>,
 }
 
 #[cfg(test)]
