@@ -272,9 +272,9 @@ fn slider_crank_keeps_constraints() {
     let (mut worst_balance, mut swing): (f64, f64) = (0.0, 0.0);
     for k in 0..steps {
         int.step(&mut sys).unwrap();
-        let c = hhc::structure::assembly::constraint_outputs(&sys, sys.t, &sys.lambda);
+        let c = hhc::structure::assembly::constraint_outputs(&sys, sys.state.t, &sys.state.lambda);
         worst_phi = worst_phi.max(c.phi.iter().fold(0.0, |m, v| m.max(v.abs())));
-        let th = PI / 2.0 + omega * sys.t;
+        let th = PI / 2.0 + omega * sys.state.t;
         let x = r * th.cos() + (l * l - r * r * th.sin().powi(2)).sqrt();
         worst_x = worst_x.max((sys.node(slider).x.x - x).abs());
         let power = sys.joint_reaction(JointId::from_index(0)).1.z * omega;
@@ -334,5 +334,5 @@ fn newton_failure_is_reported_and_step_cutting_recovers() {
     let info = int.step(&mut sys).unwrap();
     eprintln!("cut into {} sub-steps", info.substeps);
     assert!(info.substeps > 1);
-    assert!((sys.t - period / 8.0).abs() < 1e-12);
+    assert!((sys.state.t - period / 8.0).abs() < 1e-12);
 }

@@ -84,7 +84,7 @@ fn steady_spin_is_kept_to_second_order() {
         }
         let ang = sys.node(tip).x.y.atan2(sys.node(tip).x.x);
         (
-            (ang - omega * sys.t).abs(),
+            (ang - omega * sys.state.t).abs(),
             (sys.joint_reaction(JointId::from_index(0)).0.norm() - f0).abs() / f0,
         )
     };
@@ -244,7 +244,7 @@ fn line_load_hook_angular_velocity_of_spinning_beams() {
         for _ in 0..100 {
             int.step(&mut sys).unwrap();
         }
-        let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), omega * sys.t).into_inner();
+        let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), omega * sys.state.t).into_inner();
         let (mut ew, mut ev, mut ef) = (0.0f64, 0.0f64, 0.0f64);
         for (p, q0) in sys.beams[bi].load_points(&sys.nodes).iter().zip(&p0) {
             let w = Vector3::new(0.0, 0.0, omega);
@@ -323,7 +323,7 @@ fn loads_refreshed_per_iteration_act_as_damping() {
                 int.step(&mut sys).unwrap();
             }
         }
-        let exact = v0 * (-c * sys.t / m).exp();
+        let exact = v0 * (-c * sys.state.t / m).exp();
         let vz: f64 = sys.nodes.iter().map(|n| n.v[2]).sum::<f64>() / sys.nodes.len() as f64;
         (vz - exact).abs() / exact
     };

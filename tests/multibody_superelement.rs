@@ -21,6 +21,7 @@ use hhc::cms::{reduce, Csc, EigenOptions, Method};
 use hhc::structure::integrator::Integrator;
 use hhc::structure::modal::{linearize, modes};
 use hhc::structure::statics::{solve_static, StaticOptions};
+use hhc::structure::superelement::strain_energy;
 use hhc::structure::{
     BeamBuilder, Force, JointId, NodeId, RigidBody, Section, SectionTable, System, TimeFn,
 };
@@ -362,11 +363,11 @@ fn undamped_energy_is_conserved_and_modal_damping_recovered() {
     sys.node_mut(b).v[1] = 0.005;
     let mut int = Integrator::new(1.0, 1.0 / (40.0 * f1)).unwrap();
     int.initialize(&mut sys).unwrap();
-    let e0 = sys.kinetic_energy() + sys.superelement_strain_energy();
+    let e0 = sys.kinetic_energy() + strain_energy(&sys);
     let mut emax: f64 = 0.0;
     for _ in 0..200 {
         int.step(&mut sys).unwrap();
-        let e = sys.kinetic_energy() + sys.superelement_strain_energy();
+        let e = sys.kinetic_energy() + strain_energy(&sys);
         emax = emax.max((e - e0).abs() / e0);
     }
     assert!(e0 > 0.0);

@@ -118,7 +118,7 @@ fn servo_strokes_give_the_pitch_the_kinematics_predict_on_every_blade() {
     let tol = 0.01 * (c[0] + c[1].hypot(c[2]));
     for step in 0..6 {
         let psi = (15.0 * step as f64).to_radians();
-        r.system.t = psi / m.omega_rad_s;
+        r.system.state.t = psi / m.omega_rad_s;
         r.solve_steady().unwrap();
         assert!((r.azimuth_rad() - psi).abs() < 1e-9);
         for (b, h) in r.blades.iter().enumerate() {
@@ -257,7 +257,7 @@ fn the_start_spins_rigidly_with_collective_and_feathers_with_the_cyclic() {
     let pitch_at = |t: f64| {
         let mut s = RotorStructure::build(&m).unwrap();
         s.set_servo_strokes(0.0, u, 0.0, u);
-        s.system.t = t;
+        s.system.state.t = t;
         s.solve_steady().unwrap();
         s.blade_pitch_rad(0)
     };

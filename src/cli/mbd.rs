@@ -119,7 +119,7 @@ fn run_time(a: MbdArgs) -> anyhow::Result<i32> {
         header.push(format!("{sp}_force_n"));
     }
     let row = |sys: &System| -> Vec<f64> {
-        let mut r = vec![sys.t];
+        let mut r = vec![sys.state.t];
         for n in &m.output.nodes {
             let nd = sys.node(names.nodes[n]);
             let rv = rotation::log_quat(&(nd.q * nd.q0.inverse()));
@@ -177,7 +177,7 @@ fn run_time(a: MbdArgs) -> anyhow::Result<i32> {
     eprintln!(
         "{} steps to t = {} s: {} ({})",
         n_steps,
-        sys.t,
+        sys.state.t,
         path.display(),
         plot.display()
     );

@@ -380,7 +380,7 @@ impl AeroelasticRotor {
 
     /// Current time (s).
     pub fn t_s(&self) -> f64 {
-        self.rotor.system.t
+        self.rotor.system.state.t
     }
 
     /// Blade-1 azimuth (rad) of the current state, `Omega t`.
@@ -448,7 +448,7 @@ impl AeroelasticRotor {
         let t1 = t0 + self.dt_s();
         let rev = self.step / self.steps_per_rev + 1;
         if self.ramp_steps > 0 {
-            self.rotor.system.load_factor =
+            self.rotor.system.state.load_factor =
                 ((self.step + 1) as f64 / self.ramp_steps as f64).min(1.0);
         }
         let psi_deg = (self.omega * t0).to_degrees().rem_euclid(360.0);
@@ -494,7 +494,7 @@ impl AeroelasticRotor {
         }
         if let Inflow::Wake(w) = &mut self.inflow {
             let RotorStructure { system, blades, .. } = &self.rotor;
-            let lf = system.load_factor;
+            let lf = system.state.load_factor;
             let records = &self.records;
             w.after_step(self.step, system, blades, |b, i| records[b][i].out, lf, h)?;
         }
@@ -548,7 +548,7 @@ fn settle(
         rotor.solve_steady()?;
     }
     rotor.initialize(integ)?;
-    rotor.system.load_factor = 0.0;
+    rotor.system.state.load_factor = 0.0;
     Ok(())
 }
 
@@ -642,7 +642,7 @@ fn section_loads(
     }
     // the beams scale their line loads by the load factor (ramp-on); so do the inflow forcing
     // and the power
-    let lf = sys.load_factor;
+    let lf = sys.state.load_factor;
     let forcing = match inflow {
         Inflow::Finite(ip, ..) => ip
             .forcing_from_shapes(&forcing_loads)

@@ -532,7 +532,7 @@ impl RotorStructure {
 
     /// The prescribed servo strokes (m) at the system's current time.
     pub fn servo_strokes_m(&self) -> [f64; 3] {
-        let t = self.system.t;
+        let t = self.system.state.t;
         self.servo_joints.map(|j| match &self.system.joint(j).kind {
             JointKind::Prismatic {
                 displacement: Some(f),

@@ -106,7 +106,7 @@ impl FuselageHandles {
                 v.fill(0.0);
             }
         }
-        let (nj, nl) = (sys.joints.len(), sys.lambda.len());
+        let (nj, nl) = (sys.joints.len(), sys.state.lambda.len());
         let mut res = Ok(());
         let mut clamps = Vec::with_capacity(self.tie_nodes.len());
         for &n in &self.tie_nodes {
@@ -125,7 +125,7 @@ impl FuselageHandles {
             self.start_base_load = [-f.x, -f.y, -f.z, -m.x, -m.y, -m.z];
         }
         sys.joints.truncate(nj);
-        sys.lambda.truncate(nl);
+        sys.state.lambda.truncate(nl);
         sys.superelements = ses;
         out
     }

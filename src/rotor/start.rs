@@ -43,7 +43,7 @@ impl RotorStructure {
             let here = self.system.clone();
             let mut at = |me: &mut Self, dt: f64| -> Result<System, RotorError> {
                 me.system = here.clone();
-                me.system.t += dt;
+                me.system.state.t += dt;
                 it += me.solve_steady()?;
                 Ok(std::mem::replace(&mut me.system, here.clone()))
             };
@@ -122,7 +122,7 @@ impl RotorStructure {
     fn turn_to_drive_angle(&mut self) {
         let sys = &self.system;
         let target = match &sys.joint(self.drive_joint).kind {
-            JointKind::Revolute { angle: Some(f), .. } => f.value(sys.t),
+            JointKind::Revolute { angle: Some(f), .. } => f.value(sys.state.t),
             _ => return,
         };
         let now = sys.joint(self.drive_joint).revolute_angle(sys).0;

@@ -22,7 +22,13 @@ pub fn element_outputs(sys: &System) -> Vec<ElemOut> {
 pub fn element_outputs_with(sys: &System, elastic: bool) -> Vec<ElemOut> {
     let mut out = Vec::new();
     for b in &sys.beams {
-        b.eval(&sys.nodes, &sys.gravity, sys.load_factor, elastic, &mut out);
+        b.eval(
+            &sys.nodes,
+            &sys.gravity,
+            sys.state.load_factor,
+            elastic,
+            &mut out,
+        );
     }
     for body in &sys.bodies {
         out.push(super::forces::body_out(sys, body));

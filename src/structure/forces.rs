@@ -12,7 +12,7 @@
 //!   frame); per-point loads (aerodynamics) are set with [`super::Beam::set_line_load`].
 //! - Gravity ([`super::System::gravity`]) acts on beams and rigid bodies.
 //!
-//! External loads are multiplied by [`super::System::load_factor`] (load stepping in statics).
+//! External loads are multiplied by [`super::SolverState::load_factor`] (load stepping in statics).
 
 use super::contrib::ElemOut;
 use super::rigid::{inertia, RigidBody};
@@ -351,7 +351,7 @@ impl Force {
 
     /// Contributions to the residual and tangent.
     pub fn eval(&self, sys: &System) -> Vec<ElemOut> {
-        let lf = sys.load_factor;
+        let lf = sys.state.load_factor;
         match self {
             Force::PointLoad {
                 node,
@@ -360,7 +360,7 @@ impl Force {
                 follower,
                 scale,
             } => {
-                let s = scale.value(sys.t) * lf;
+                let s = scale.value(sys.state.t) * lf;
                 let mut o = ElemOut::new(vec![node.index()], false);
                 let r = sys.node(*node).r();
                 let (f, m) = if *follower {
@@ -379,7 +379,7 @@ impl Force {
                 vec![o]
             }
             Force::LineLoad { beam, load, scale } => {
-                let q = load * (scale.value(sys.t) * lf);
+                let q = load * (scale.value(sys.state.t) * lf);
                 sys.beam(*beam).uniform_load(&q)
             }
             Force::SpringDamper {
@@ -485,7 +485,7 @@ pub fn body_out(sys: &System, b: &RigidBody) -> ElemOut {
         &nd.vd.fixed_rows::<3>(3).into_owned(),
     );
     let mut o = ElemOut::new(vec![b.node.index()], false);
-    let g = sys.gravity * sys.load_factor;
+    let g = sys.gravity * sys.state.load_factor;
     let mut f = io.f;
     let fg = g * b.mass;
     let mg = s.cross(&g);

@@ -138,7 +138,7 @@ impl Integrator {
                 o.scatter(&mut a, &o.m);
                 let v = DVector::from_iterator(
                     o.dofs.len(),
-                    o.dofs.iter().map(|&g| velocity_of(sys, g)),
+                    o.dofs.iter().map(|&g| sys.velocity_of(g)),
                 );
                 let mv = &o.m * v;
                 for (i, &g) in o.dofs.iter().enumerate() {
@@ -159,14 +159,14 @@ impl Integrator {
                     }
                 }
             }
-            let c0 = constraint_outputs(sys, sys.t, &vec![0.0; nc]);
+            let c0 = constraint_outputs(sys, sys.state.t, &vec![0.0; nc]);
             for &(i, d, v) in &c0.jac {
                 a.add(i, d, v);
                 a.add(d, i, v);
             }
-            let et = 1e-5 * sys.t.abs().max(1.0);
-            let pp = constraint_outputs(sys, sys.t + et, &vec![0.0; nc]).phi;
-            let pm = constraint_outputs(sys, sys.t - et, &vec![0.0; nc]).phi;
+            let et = 1e-5 * sys.state.t.abs().max(1.0);
+            let pp = constraint_outputs(sys, sys.state.t + et, &vec![0.0; nc]).phi;
+            let pm = constraint_outputs(sys, sys.state.t - et, &vec![0.0; nc]).phi;
             for i in 0..nc {
                 rhs[6 * nn + i] = -(pp[i] - pm[i]) / (2.0 * et);
             }
@@ -189,7 +189,7 @@ impl Integrator {
             o.add_residual(&mut r);
             o.scatter(&mut a, &o.m);
         }
-        let c0 = constraint_outputs(sys, sys.t, &vec![0.0; nc]);
+        let c0 = constraint_outputs(sys, sys.state.t, &vec![0.0; nc]);
         for &(i, d, v) in &c0.jac {
             a.add(i, d, v);
             a.add(d, i, v);
@@ -203,7 +203,7 @@ impl Integrator {
                 n.x += n.v.fixed_rows::<3>(0) * e;
                 n.q = rotation::update(&n.q, &(n.v.fixed_rows::<3>(3) * e));
             }
-            constraint_outputs(&s, sys.t + e, &vec![0.0; nc]).phi
+            constraint_outputs(&s, sys.state.t + e, &vec![0.0; nc]).phi
         };
         let (pp, pm) = (phi_at(eps), phi_at(-eps));
         let mut rhs: Vec<f64> = r.iter().map(|v| -v).collect();
@@ -217,7 +217,7 @@ impl Integrator {
                 n.a[c] = x[6 * i + c];
             }
         }
-        sys.lambda.copy_from_slice(&x[6 * nn..base]);
+        sys.state.lambda.copy_from_slice(&x[6 * nn..base]);
         set_modal(sys, &x[base..], |s| &mut s.eta_dd);
         set_modal(sys, &x[base..], |s| &mut s.eta_a);
         Ok(())
@@ -321,8 +321,8 @@ impl Integrator {
             }
         }
         sys.apply_increment(&dq);
-        let t1 = sys.t + h;
-        sys.t = t1;
+        let t1 = sys.state.t + h;
+        sys.state.t = t1;
         let lscale = sys.length_scale();
         let s = 1.0 / (be * h * h);
         let bp = (1.0 - am) / ((1.0 - af) * be * h * h);
@@ -350,8 +350,8 @@ impl Integrator {
             refresh(sys).map_err(StepError::Refresh)?;
             let outs = element_outputs_with(sys, false);
             let seo = superelement_outputs(sys);
-            let cons = constraint_outputs(sys, t1, &sys.lambda);
-            let r = full_residual(n, nn, s, &outs, &seo, &cons, &sys.lambda);
+            let cons = constraint_outputs(sys, t1, &sys.state.lambda);
+            let r = full_residual(n, nn, s, &outs, &seo, &cons, &sys.state.lambda);
             if r.iter().any(|v| !v.is_finite()) {
                 return Err(StructureError::NonFinite(format!(
                     "residual at t = {t1} s, step {}",
@@ -390,7 +390,7 @@ impl Integrator {
                 })
                 .map_err(StepError::Structure)?;
             sys.apply_increment(&dx[..6 * nn]);
-            for (k, l) in sys.lambda.iter_mut().enumerate() {
+            for (k, l) in sys.state.lambda.iter_mut().enumerate() {
                 *l += s * dx[6 * nn + k];
             }
             sys.apply_modal_increment(&dx[base..]);
@@ -487,58 +487,10 @@ fn set_modal(
     }
 }
 
-/// Velocity of global unknown `g` (node DOF or modal coordinate).
-fn velocity_of(sys: &System, g: usize) -> f64 {
-    let nd = 6 * sys.nodes.len();
-    if g < nd {
-        return sys.nodes[g / 6].v[g % 6];
-    }
-    let mut k = g - sys.modal_base();
-    for s in &sys.superelements {
-        if k < s.eta_d.len() {
-            return s.eta_d[k];
-        }
-        k -= s.eta_d.len();
-    }
-    0.0
-}
-
 fn max_speed(sys: &System) -> f64 {
     let l = sys.length_scale();
     sys.nodes.iter().fold(0.0f64, |m, n| {
         m.max(n.v.fixed_rows::<3>(0).norm())
             .max(n.v.fixed_rows::<3>(3).norm() * l)
     })
-}
-
-impl System {
-    /// Kinetic energy (J) of beams, rigid bodies and super-elements at the current velocities.
-    pub fn kinetic_energy(&self) -> f64 {
-        let mut e = 0.0;
-        for o in element_outputs(self) {
-            let v: Vec<f64> = o
-                .nodes
-                .iter()
-                .flat_map(|&n| self.nodes[n].v.iter().copied().collect::<Vec<_>>())
-                .collect();
-            let v = nalgebra::DVector::from_vec(v);
-            e += 0.5 * v.dot(&(&o.m * &v));
-        }
-        for o in superelement_outputs(self) {
-            let v =
-                DVector::from_iterator(o.dofs.len(), o.dofs.iter().map(|&g| velocity_of(self, g)));
-            e += 0.5 * v.dot(&(&o.m * &v));
-        }
-        e
-    }
-
-    /// Set every node's velocity to the rigid rotation `omega` (rad/s, global) about the origin
-    /// plus the translation `vel` (m/s).
-    pub fn set_rigid_velocity(&mut self, vel: Vector3<f64>, omega: Vector3<f64>) {
-        for n in &mut self.nodes {
-            let v = vel + omega.cross(&n.x);
-            n.v.fixed_rows_mut::<3>(0).copy_from(&v);
-            n.v.fixed_rows_mut::<3>(3).copy_from(&omega);
-        }
-    }
 }

@@ -376,7 +376,7 @@ impl Joint {
             jac: vec![],
             hess: vec![],
         };
-        self.eval(sys, sys.t, &vec![0.0; lam.len()], 0, &mut c);
+        self.eval(sys, sys.state.t, &vec![0.0; lam.len()], 0, &mut c);
         let nn = sys.nodes.len();
         let b0 = 6 * self.node_b.index();
         let mut f = Vector3::zeros();

@@ -112,7 +112,7 @@ pub fn linearize(sys: &System, spin: Option<Vector3<f64>>) -> Linearization {
             }
         }
     }
-    let cons = constraint_outputs(sys, sys.t, &sys.lambda);
+    let cons = constraint_outputs(sys, sys.state.t, &sys.state.lambda);
     for &(a, b, v) in &cons.hess {
         k[(a, b)] += v;
     }

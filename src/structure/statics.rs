@@ -2,7 +2,7 @@
 //!
 //! Solves `r(q) + B^T lambda = 0`, `Phi(q, t) = 0` by Newton's method with the analytic tangent
 //! `K + H(lambda)` and load stepping (the external loads are ramped by
-//! [`super::System::load_factor`] over `load_steps` equal increments). With a steady spin
+//! [`super::SolverState::load_factor`] over `load_steps` equal increments). With a steady spin
 //! `Omega` (rad/s, about an axis through the origin) every node moves rigidly with the spin,
 //! `v = Omega x x`, `omega = Omega`, `vd = Omega x (Omega x x)`, so the inertia forces add the
 //! centrifugal and gyroscopic loads and the tangent gains `C Omega~ + M Omega~^2` on the
@@ -94,14 +94,14 @@ pub fn solve_static(sys: &mut System, opt: &StaticOptions) -> Result<usize, Stru
     let mut total = 0;
     let mut scale = None;
     for step in 1..=opt.load_steps {
-        sys.load_factor = step as f64 / opt.load_steps as f64;
+        sys.state.load_factor = step as f64 / opt.load_steps as f64;
         let mut ok = false;
         let mut last = (f64::INFINITY, f64::INFINITY);
         for _ in 0..opt.max_iter {
             set_spin_kinematics(sys, opt.spin);
             let outs = element_outputs(sys);
-            let t = sys.t;
-            let cons = constraint_outputs(sys, t, &sys.lambda);
+            let t = sys.state.t;
+            let cons = constraint_outputs(sys, t, &sys.state.lambda);
             let mut tr = Triplets::new(n);
             for o in &outs {
                 tr.add_block(&o.nodes, &spin_tangent(o, opt.spin), 1.0);
@@ -120,7 +120,7 @@ pub fn solve_static(sys: &mut System, opt: &StaticOptions) -> Result<usize, Stru
                     v.iter().map(|x| x.abs()).sum::<f64>() / v.len() as f64
                 }
             });
-            let r = full_residual(n, nn, s, &outs, &seo, &cons, &sys.lambda);
+            let r = full_residual(n, nn, s, &outs, &seo, &cons, &sys.state.lambda);
             for &(a, b, v) in &cons.hess {
                 tr.add(a, b, v);
             }
@@ -139,7 +139,7 @@ pub fn solve_static(sys: &mut System, opt: &StaticOptions) -> Result<usize, Stru
             let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
             let dx = tr.solve(&rhs)?;
             sys.apply_increment(&dx[..6 * nn]);
-            for (k, l) in sys.lambda.iter_mut().enumerate() {
+            for (k, l) in sys.state.lambda.iter_mut().enumerate() {
                 *l += s * dx[6 * nn + k];
             }
             sys.apply_modal_increment(&dx[base..]);
@@ -165,7 +165,7 @@ pub fn solve_static(sys: &mut System, opt: &StaticOptions) -> Result<usize, Stru
         }
         if !ok {
             return Err(StructureError::NewtonFailed {
-                t_s: sys.t,
+                t_s: sys.state.t,
                 step: step - 1,
                 dt_s: 0.0,
                 iterations: opt.max_iter,

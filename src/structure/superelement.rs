@@ -24,8 +24,9 @@
 //! spatial angular velocity; `g_r` puts the gravity vector on every boundary translation, zero
 //! elsewhere, which is the gravity load `T' M_full g` when the boundary restrains the rigid-body
 //! motion so that T maps a uniform boundary translation to the exact rigid translation; `lf` is
-//! [`System::load_factor`]). Its derivatives are the constant `M = df/dqdd`, `C = df/dqd` and
-//! `K = df/dq` with the columns of each boundary rotation multiplied by `T(theta_k)^-1`; the
+//! [`super::SolverState::load_factor`]). Its derivatives are the constant `M = df/dqdd`,
+//! `C = df/dqd` and `K = df/dq` with the columns of each boundary rotation multiplied by
+//! `T(theta_k)^-1`; the
 //! solvers combine them exactly as for the other elements (the iteration matrix
 //! `K + (gamma' C + beta' M) T^-1` of [`super::integrator`], the static tangent of
 //! [`super::statics`], the linearization of [`super::modal`]). About the reference the
@@ -254,13 +255,13 @@ impl SeOut {
     }
 }
 
-impl System {
-    /// Mount a super-element: its ties name existing nodes (distinct; the tie's
-    /// `position_m` must be the node's reference position within 1e-6 of the model's length
-    /// scale, at least 1e-6 m) and cover the boundary coordinates `0..n_boundary` in blocks of 6;
-    /// M, C, K must be square, of size `n_boundary + n_modal`, finite, and M and K symmetric.
-    /// The modal coordinates start at zero. Returns the super-element's index.
-    pub fn add_superelement(&mut self, se: SuperElement) -> Result<usize, StructureError> {
+impl MountedSuperElement {
+    /// Check `se` against the nodes of `sys` and mount it ([`System::add_superelement`]): its
+    /// ties name existing nodes (distinct; the tie's `position_m` must be the node's reference
+    /// position within 1e-6 of the model's length scale, at least 1e-6 m) and cover the boundary
+    /// coordinates `0..n_boundary` in blocks of 6; M, C, K must be square, of size
+    /// `n_boundary + n_modal`, finite, and M and K symmetric. The modal coordinates start at zero.
+    pub(crate) fn mount(sys: &System, se: SuperElement) -> Result<Self, StructureError> {
         let n = se.n();
         let bad = |m: String| Err(StructureError::Invalid(format!("super-element: {m}")));
         for (name, a) in [
@@ -299,9 +300,9 @@ impl System {
         }
         let mut covered = vec![false; se.n_boundary];
         let mut nodes = Vec::new();
-        let tol = 1e-6 * self.length_scale().max(1.0);
+        let tol = 1e-6 * sys.length_scale().max(1.0);
         for (k, t) in se.ties.iter().enumerate() {
-            self.check_node(t.mb_node, "super-element tie node")?;
+            sys.check_node(t.mb_node, "super-element tie node")?;
             if nodes.contains(&t.mb_node) {
                 return bad(format!("tie {k}: node {} is tied twice", t.mb_node));
             }
@@ -313,7 +314,7 @@ impl System {
                 ));
             }
             covered[t.first..t.first + 6].fill(true);
-            let x0 = self.node(t.mb_node).x0;
+            let x0 = sys.node(t.mb_node).x0;
             let p = Vector3::from(t.position_m);
             if (x0 - p).norm() > tol {
                 return bad(format!(
@@ -323,78 +324,56 @@ impl System {
             }
         }
         let nm = se.n_modal;
-        self.superelements.push(MountedSuperElement {
+        Ok(Self {
             se,
             eta: vec![0.0; nm],
             eta_d: vec![0.0; nm],
             eta_dd: vec![0.0; nm],
             eta_a: vec![0.0; nm],
-        });
-        Ok(self.superelements.len() - 1)
+        })
     }
+}
 
-    /// Number of modal coordinates of all super-elements (extra unknowns).
-    pub fn n_modal_unknowns(&self) -> usize {
-        self.superelements.iter().map(|s| s.se.n_modal).sum()
-    }
+/// Elastic energy `q' K q / 2` (J) of the super-elements of `sys`.
+pub fn strain_energy(sys: &System) -> f64 {
+    superelement_outputs(sys)
+        .iter()
+        .map(|o| {
+            let q = se_coordinates(sys, o);
+            0.5 * q.dot(&(&o.k_elastic * &q))
+        })
+        .sum()
+}
 
-    /// Global index of the first modal coordinate (after the node DOFs and the multipliers).
-    pub fn modal_base(&self) -> usize {
-        6 * self.nodes.len() + self.n_constraints()
-    }
-
-    /// Add `d` (one value per modal coordinate, super-element order) to the modal coordinates.
-    pub fn apply_modal_increment(&mut self, d: &[f64]) {
-        let mut k = 0;
-        for s in &mut self.superelements {
-            for e in &mut s.eta {
-                *e += d[k];
-                k += 1;
-            }
-        }
-    }
-
-    /// Elastic energy `q' K q / 2` (J) of the super-elements.
-    pub fn superelement_strain_energy(&self) -> f64 {
-        superelement_outputs(self)
-            .iter()
-            .map(|o| {
-                let q = self.se_coordinates(o);
-                0.5 * q.dot(&(&o.k_elastic * &q))
-            })
-            .sum()
-    }
-
-    /// Coordinates `q` of a super-element output (see the module doc).
-    fn se_coordinates(&self, o: &SeOut) -> DVector<f64> {
-        let mut q = DVector::zeros(o.dofs.len());
-        let base = self.modal_base();
-        for (i, &g) in o.dofs.iter().enumerate() {
-            if g < 6 * self.nodes.len() {
-                let n = &self.nodes[g / 6];
-                let c = g % 6;
-                q[i] = if c < 3 {
-                    n.x[c] - n.x0[c]
-                } else {
-                    log_quat(&(n.q * n.q0.inverse()))[c - 3]
-                };
+/// Coordinates `q` of a super-element output (see the module doc).
+fn se_coordinates(sys: &System, o: &SeOut) -> DVector<f64> {
+    let mut q = DVector::zeros(o.dofs.len());
+    let base = sys.modal_base();
+    for (i, &g) in o.dofs.iter().enumerate() {
+        if g < 6 * sys.nodes.len() {
+            let n = &sys.nodes[g / 6];
+            let c = g % 6;
+            q[i] = if c < 3 {
+                n.x[c] - n.x0[c]
             } else {
-                q[i] = self.modal_value(g - base, |s| &s.eta);
-            }
+                log_quat(&(n.q * n.q0.inverse()))[c - 3]
+            };
+        } else {
+            q[i] = modal_value(sys, g - base, |s| &s.eta);
         }
-        q
     }
+    q
+}
 
-    fn modal_value(&self, mut k: usize, f: impl Fn(&MountedSuperElement) -> &Vec<f64>) -> f64 {
-        for s in &self.superelements {
-            let v = f(s);
-            if k < v.len() {
-                return v[k];
-            }
-            k -= v.len();
+fn modal_value(sys: &System, mut k: usize, f: impl Fn(&MountedSuperElement) -> &Vec<f64>) -> f64 {
+    for s in &sys.superelements {
+        let v = f(s);
+        if k < v.len() {
+            return v[k];
         }
-        0.0
+        k -= v.len();
     }
+    0.0
 }
 
 /// Evaluate every super-element at the current state.
@@ -436,7 +415,7 @@ pub fn superelement_outputs(sys: &System) -> Vec<SeOut> {
             qdd[nb + j] = s.eta_dd[j];
         }
         off += se.n_modal;
-        let f = &se.mass * (qdd - g * sys.load_factor) + &se.damping * qd + &se.stiffness * q;
+        let f = &se.mass * (qdd - g * sys.state.load_factor) + &se.damping * qd + &se.stiffness * q;
         out.push(SeOut {
             dofs,
             f,
