@@ -119,9 +119,9 @@ fn run_time(a: MbdArgs) -> anyhow::Result<i32> {
         header.push(format!("{sp}_force_n"));
     }
     let row = |sys: &System| -> Vec<f64> {
-        let mut r = vec![sys.t];
+        let mut r = vec![sys.state.t];
         for n in &m.output.nodes {
-            let nd = &sys.nodes[names.nodes[n]];
+            let nd = sys.node(names.nodes[n]);
             let rv = rotation::log_quat(&(nd.q * nd.q0.inverse()));
             r.extend(
                 nd.x.iter()
@@ -135,7 +135,7 @@ fn run_time(a: MbdArgs) -> anyhow::Result<i32> {
         }
         for sp in &m.output.springs {
             r.push(
-                sys.forces[names.forces[sp]]
+                sys.force(names.forces[sp])
                     .spring_force(sys)
                     .unwrap_or(f64::NAN),
             );
@@ -177,7 +177,7 @@ fn run_time(a: MbdArgs) -> anyhow::Result<i32> {
     eprintln!(
         "{} steps to t = {} s: {} ({})",
         n_steps,
-        sys.t,
+        sys.state.t,
         path.display(),
         plot.display()
     );
