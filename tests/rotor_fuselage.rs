@@ -31,6 +31,9 @@ fn coarse() -> RotorModel {
     let mut m = RotorModel::load("uh60a").unwrap();
     m.blade_structure.as_mut().unwrap().elements = 3;
     m.aero.inflow = hhc::model::rotor::InflowModel::Uniform;
+    // the static tables: the figures quoted here were measured with them (the embedded model's
+    // ONERA-EDLIN came later), and what is tested does not depend on the sections' model
+    m.aero.dynamic_stall = false;
     m
 }
 
