@@ -6,8 +6,9 @@
 //!    azimuth steps; one revolution (180 steps) is timed after the criterion run, with the Newton
 //!    iterations per step.
 //! 2. `uh60a_coupled_step_c8513`: the coupled aeroelastic rotor (`hhc::rotor::AeroelasticRotor`:
-//!    blade elements on the deformed blades refreshed at every Newton iterate, the embedded model's static airfoil
-//!    tables (`aero.dynamic_stall = false`), Peters-He inflow) at the c8513 condition with the trimmed controls of the README (theta_0
+//!    blade elements on the deformed blades refreshed at every Newton iterate, the embedded
+//!    model's ONERA-EDLIN sections (`aero.dynamic_stall = true`), Peters-He inflow) at the c8513
+//!    condition with the static-table trimmed controls of the README (theta_0
 //!    15.54, theta_1c 2.09, theta_1s -1.18 deg), 2-degree steps,
 //!    settled over three revolutions (collective, cyclic ramped on, held);
 //!    then one revolution timed with its Newton iterations per step.
