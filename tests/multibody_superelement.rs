@@ -30,6 +30,13 @@ use std::f64::consts::PI;
 
 const L: f64 = 3.0;
 
+/// The reduction's two boundary nodes (root, tip) tied to multibody nodes 0 and 1 with their
+/// offsets (m).
+const END_TIES: [(NodeId, [f64; 3]); 2] = [
+    (NodeId::from_index(0), [0.0; 3]),
+    (NodeId::from_index(1), [L, 0.0, 0.0]),
+];
+
 fn section() -> Section {
     Section::uncoupled(1e8, 4e7, 4e7, 1e5, 2e5, 5e5, 10.0, 0.01, 0.02)
 }
@@ -195,15 +202,7 @@ fn payload(sys: &mut System, tip: NodeId) {
 fn body_and_beam_on_superelement_fuselage_match_full_model() {
     let (_, _, root, tip) = full_order();
     let red = cb(&[root, tip], 12);
-    let se = SuperElement::from_reduction(
-        &red,
-        &[
-            (NodeId::from_index(0), [0.0; 3]),
-            (NodeId::from_index(1), [L, 0.0, 0.0]),
-        ],
-        &[],
-    )
-    .unwrap();
+    let se = SuperElement::from_reduction(&red, &END_TIES, &[]).unwrap();
     let mut sys = System::new();
     let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
     let b = sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
@@ -233,15 +232,7 @@ fn tip_force_gives_full_order_static_flexibility() {
     let (m, k, root, tip) = full_order();
     let _ = m;
     let red = cb(&[root, tip], 4);
-    let se = SuperElement::from_reduction(
-        &red,
-        &[
-            (NodeId::from_index(0), [0.0; 3]),
-            (NodeId::from_index(1), [L, 0.0, 0.0]),
-        ],
-        &[],
-    )
-    .unwrap();
+    let se = SuperElement::from_reduction(&red, &END_TIES, &[]).unwrap();
     let mut sys = System::new();
     let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
     let b = sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
@@ -298,15 +289,7 @@ fn gravity_on_superelement_is_carried_by_the_clamp() {
     // (m g L / 2) reach the clamp
     let (_, _, root, tip) = full_order();
     let red = cb(&[root, tip], 4);
-    let se = SuperElement::from_reduction(
-        &red,
-        &[
-            (NodeId::from_index(0), [0.0; 3]),
-            (NodeId::from_index(1), [L, 0.0, 0.0]),
-        ],
-        &[],
-    )
-    .unwrap();
+    let se = SuperElement::from_reduction(&red, &END_TIES, &[]).unwrap();
     assert!(rel(se.rigid_translation_mass(2), 30.0) < 1e-10);
     let mut sys = System::new();
     let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
@@ -344,15 +327,7 @@ fn undamped_energy_is_conserved_and_modal_damping_recovered() {
     // undamped: a tip (two-tie) model released from a tip velocity
     let (_, _, root, tip) = full_order();
     let red = cb(&[root, tip], 6);
-    let se = SuperElement::from_reduction(
-        &red,
-        &[
-            (NodeId::from_index(0), [0.0; 3]),
-            (NodeId::from_index(1), [L, 0.0, 0.0]),
-        ],
-        &[],
-    )
-    .unwrap();
+    let se = SuperElement::from_reduction(&red, &END_TIES, &[]).unwrap();
     let f1 = se.interior_frequencies_hz[0];
     let mut sys = System::new();
     let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
