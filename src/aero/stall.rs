@@ -289,17 +289,26 @@ struct Drive {
     ddcl: f64,
     ddcd: f64,
     ddcm: f64,
-    cd_att: f64,
-    cm_att: f64,
-    static_c: Coeffs,
-    static_clamped: Coeffs,
+    thp: f64,
+    sig: f64,
+}
+
+/// The part of the drive the output needs: the attached lift, the rates and the attached-flow
+/// drag and moment (one table lookup).
+struct OutDrive {
+    fit: MachFit,
+    /// The angle of attack wrapped to (-pi, pi] and clamped to +-45 deg (rad).
+    a: f64,
+    ac: f64,
+    lin: f64,
+    att: Coeffs,
     ap: f64,
     thp: f64,
     thpp: f64,
     sig: f64,
 }
 
-fn drive(p: &OneraParams, u: &OneraInput) -> Result<Drive, AeroError> {
+fn out_drive(p: &OneraParams, u: &OneraInput) -> Result<OutDrive, AeroError> {
     if !(u.speed_m_s.is_finite() && u.speed_m_s > 0.0) {
         return Err(AeroError::Input(format!(
             "ONERA: section speed {} m/s must be > 0",
@@ -322,6 +331,33 @@ fn drive(p: &OneraParams, u: &OneraInput) -> Result<Drive, AeroError> {
     let a = wrap_pi(u.alpha_rad);
     let lim = 45f64.to_radians();
     let ac = a.clamp(-lim, lim);
+    // Reduced rates limited to +-0.2 (measured dynamic-stall tests reach ~0.05): keeps the
+    // states bounded where V -> 0 makes b/V large.
+    let ap = if a.abs() < lim {
+        (u.alpha_dot_rad_s * tb).clamp(-0.2, 0.2)
+    } else {
+        0.0
+    };
+    let a_h = 2.0 * u.x_ref_over_c - 1.0;
+    Ok(OutDrive {
+        fit: f,
+        a,
+        ac,
+        lin: f.slope * (ac - f.alpha0),
+        att: p.table.coeffs(ac.clamp(f.stall_neg, f.stall_pos), u.mach)?,
+        ap,
+        thp: (u.pitch_rate_rad_s * tb).clamp(-0.2, 0.2),
+        thpp: (u.pitch_acc_rad_s2 * tb * tb).clamp(-0.2, 0.2),
+        sig: f.slope * (0.5 - a_h),
+    })
+}
+
+/// The whole drive of the state equations: [`out_drive`] plus the stall deflections from the
+/// linear lift and the attached drag and moment, and their rates (central differences of 0.1
+/// deg).
+fn drive(p: &OneraParams, u: &OneraInput) -> Result<Drive, AeroError> {
+    let o = out_drive(p, u)?;
+    let f = o.fit;
     let t = &p.table;
     let at = |x: f64| t.coeffs(x, u.mach);
     let att = |x: f64| at(x.clamp(f.stall_neg, f.stall_pos));
@@ -330,35 +366,22 @@ fn drive(p: &OneraParams, u: &OneraInput) -> Result<Drive, AeroError> {
         let c = att(x)?;
         Ok((f.slope * (x - f.alpha0) - s.cl, c.cd - s.cd, c.cm - s.cm))
     };
+    let ac = o.ac;
+    let ap = o.ap;
     let (dcl, dcd, dcm) = defl(ac)?;
     let h = 0.1f64.to_radians();
     let (l1, d1, m1) = defl(ac + h)?;
     let (l0, d0, m0) = defl(ac - h)?;
-    // Reduced rates limited to +-0.2 (measured dynamic-stall tests reach ~0.05): keeps the
-    // states bounded where V -> 0 makes b/V large.
-    let ap = if a.abs() < lim {
-        (u.alpha_dot_rad_s * tb).clamp(-0.2, 0.2)
-    } else {
-        0.0
-    };
-    let cat = att(ac)?;
-    let a_h = 2.0 * u.x_ref_over_c - 1.0;
     Ok(Drive {
-        lin: f.slope * (ac - f.alpha0),
+        lin: o.lin,
         dcl,
         dcd,
         dcm,
         ddcl: (l1 - l0) / (2.0 * h) * ap,
         ddcd: (d1 - d0) / (2.0 * h) * ap,
         ddcm: (m1 - m0) / (2.0 * h) * ap,
-        cd_att: cat.cd,
-        cm_att: cat.cm,
-        static_c: at(a)?,
-        static_clamped: at(ac)?,
-        ap,
-        thp: (u.pitch_rate_rad_s * tb).clamp(-0.2, 0.2),
-        thpp: (u.pitch_acc_rad_s2 * tb * tb).clamp(-0.2, 0.2),
-        sig: f.slope * (0.5 - a_h),
+        thp: o.thp,
+        sig: o.sig,
     })
 }
 
@@ -435,21 +458,23 @@ pub fn update_states(
 
 /// Coefficients from the states (c_m about the quarter chord).
 pub fn calc_output(p: &OneraParams, u: &OneraInput, s: &OneraState) -> Result<Coeffs, AeroError> {
-    let d = drive(p, u)?;
+    let d = out_drive(p, u)?;
     let k = &p.k;
     let a_h = 2.0 * u.x_ref_over_c - 1.0;
     let nc_l = k.s_l * d.ap - PI * a_h * d.thpp;
     let [a1, a2] = k.lag_weights;
     let g1 = (1.0 - a1 - a2) * (d.lin + d.sig * d.thp) + a1 * s.x[0] + a2 * s.x[1];
     let cl = nc_l + g1 + s.x[2];
-    let cd = d.cd_att + s.x[4];
-    let cm = d.cm_att + k.s_m * d.ap + k.sig_m * d.thp + k.kv_m * d.thpp + s.x[6];
+    let cd = d.att.cd + s.x[4];
+    let cm = d.att.cm + k.s_m * d.ap + k.sig_m * d.thp + k.kv_m * d.thpp + s.x[6];
     // Past +-45 deg: static value plus the dynamic increment at the clamp.
     let (cl, cd, cm) = if wrap_pi(u.alpha_rad).abs() > 45f64.to_radians() {
+        let (static_c, static_clamped) =
+            (p.table.coeffs(d.a, u.mach)?, p.table.coeffs(d.ac, u.mach)?);
         (
-            d.static_c.cl + (cl - d.static_clamped.cl),
-            d.static_c.cd + (cd - d.static_clamped.cd),
-            d.static_c.cm + (cm - d.static_clamped.cm),
+            static_c.cl + (cl - static_clamped.cl),
+            static_c.cd + (cd - static_clamped.cd),
+            static_c.cm + (cm - static_clamped.cm),
         )
     } else {
         (cl, cd, cm)
