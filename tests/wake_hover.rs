@@ -6,7 +6,7 @@ mod common;
 
 use hhc::aero::wake::{landgrebe, verify, Evaluator, FreeWake};
 use hhc::compute::Backend;
-use hhc::model::rotor::{WakeNumerics, WakeOptions, WakePhysics};
+use hhc::model::rotor::WakeOptions;
 
 /// UH-60A hover, 10 deg steps, 8 trailers, 2 + 2 revolutions of wake from the prescribed start
 /// (`initial = "prescribed"`), 1 revolution to settle, then the tip-vortex position and C_T
@@ -30,20 +30,10 @@ use hhc::model::rotor::{WakeNumerics, WakeOptions, WakePhysics};
 fn hover_near_wake_matches_landgrebe() {
     use hhc::model::rotor::{WakeInitial, WakePolar};
     let m = verify::uh60a().unwrap();
-    let opts = WakeOptions {
-        physics: WakePhysics {
-            trailers: 8,
-            revs: 2.0,
-            far_wake_revs: 2.0,
-            polar: WakePolar::Linear,
-            ..Default::default()
-        },
-        numerics: WakeNumerics {
-            dpsi_deg: 10.0,
-            initial: WakeInitial::Prescribed,
-            ..Default::default()
-        },
-    };
+    let mut opts = common::wake_opts(8, 2.0, 10.0);
+    opts.physics.far_wake_revs = 2.0;
+    opts.physics.polar = WakePolar::Linear;
+    opts.numerics.initial = WakeInitial::Prescribed;
     let mut w = FreeWake::new(&m, &opts, Evaluator::DirectF64).unwrap();
     w.run_revs(1.0, |_| {}).unwrap();
     let (mut r, mut z, mut ct, mut k) = (0.0, 0.0, 0.0, 0.0);
@@ -77,18 +67,8 @@ fn hover_near_wake_matches_landgrebe() {
 fn twenty_revolutions_at_2_5_deg_stay_bounded() {
     let mut m = verify::uh60a().unwrap();
     m.blades = 2;
-    let opts = WakeOptions {
-        physics: WakePhysics {
-            trailers: 2,
-            revs: 1.0,
-            far_wake_revs: 0.5,
-            ..Default::default()
-        },
-        numerics: WakeNumerics {
-            dpsi_deg: 2.5,
-            ..Default::default()
-        },
-    };
+    let mut opts = common::wake_opts(2, 1.0, 2.5);
+    opts.physics.far_wake_revs = 0.5;
     let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(Backend::Cpu)).unwrap();
     let s = w.run_revs(20.0, |_| {}).unwrap();
     assert_eq!(s.steps, 2880);
@@ -254,20 +234,10 @@ fn end_points_get_nothing_from_their_segments() {
 fn prescribed_start_is_landgrebe_and_steady() {
     use hhc::model::rotor::{WakeInitial, WakePolar};
     let m = verify::uh60a().unwrap();
-    let opts = WakeOptions {
-        physics: WakePhysics {
-            trailers: 6,
-            revs: 2.0,
-            far_wake_revs: 1.0,
-            polar: WakePolar::Linear,
-            ..Default::default()
-        },
-        numerics: WakeNumerics {
-            dpsi_deg: 15.0,
-            initial: WakeInitial::Prescribed,
-            ..Default::default()
-        },
-    };
+    let mut opts = common::wake_opts(6, 2.0, 15.0);
+    opts.physics.far_wake_revs = 1.0;
+    opts.physics.polar = WakePolar::Linear;
+    opts.numerics.initial = WakeInitial::Prescribed;
     let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(Backend::Cpu)).unwrap();
     assert_eq!(w.lattice().count, w.n_age());
     assert_eq!(w.lattice().prev_count, w.n_age());
@@ -303,19 +273,9 @@ fn rigid_far_wakes_move_along_the_shaft() {
     use hhc::model::rotor::WakeFarMotion;
     let m = verify::uh60a().unwrap();
     for motion in [WakeFarMotion::Axial, WakeFarMotion::Momentum] {
-        let opts = WakeOptions {
-            physics: WakePhysics {
-                trailers: 4,
-                revs: 1.0,
-                far_wake_revs: 1.0,
-                far_wake_motion: motion,
-                ..Default::default()
-            },
-            numerics: WakeNumerics {
-                dpsi_deg: 15.0,
-                ..Default::default()
-            },
-        };
+        let mut opts = common::wake_opts(4, 1.0, 15.0);
+        opts.physics.far_wake_revs = 1.0;
+        opts.physics.far_wake_motion = motion;
         let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(Backend::Cpu)).unwrap();
         w.run_revs(2.5, |_| {}).unwrap();
         // The velocities of the next step are computed with the thrust of this load update.
@@ -364,19 +324,9 @@ fn far_wake_closes_the_vortex_lines() {
     use std::collections::HashMap;
     let m = verify::uh60a().unwrap();
     for shed in [true, false] {
-        let opts = WakeOptions {
-            physics: WakePhysics {
-                trailers: 5,
-                revs: 1.0,
-                far_wake_revs: 1.0,
-                shed,
-                ..Default::default()
-            },
-            numerics: WakeNumerics {
-                dpsi_deg: 15.0,
-                ..Default::default()
-            },
-        };
+        let mut opts = common::wake_opts(5, 1.0, 15.0);
+        opts.physics.far_wake_revs = 1.0;
+        opts.physics.shed = shed;
         let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(Backend::Cpu)).unwrap();
         w.run_revs(2.5, |_| {}).unwrap();
         let (na, nt, nf, count) = (w.n_age(), w.trailers(), w.n_free(), w.lattice().count);
@@ -477,18 +427,8 @@ fn wake_table_reads_the_start_and_model_options() {
 #[test]
 fn wide_clipping_stops_the_run_as_diverged() {
     let m = verify::uh60a().unwrap();
-    let opts = WakeOptions {
-        physics: WakePhysics {
-            trailers: 6,
-            revs: 1.0,
-            ..Default::default()
-        },
-        numerics: WakeNumerics {
-            dpsi_deg: 15.0,
-            max_induced_over_tip_speed: 1e-3,
-            ..Default::default()
-        },
-    };
+    let mut opts = common::wake_opts(6, 1.0, 15.0);
+    opts.numerics.max_induced_over_tip_speed = 1e-3;
     let mut w = FreeWake::new(&m, &opts, Evaluator::Direct(Backend::Cpu)).unwrap();
     match w.run_revs(1.0, |_| {}) {
         Err(hhc::aero::wake::WakeError::Diverged(msg)) => {
@@ -526,30 +466,14 @@ fn core_radius_cap_bounds_the_cores() {
     let cap = 0.009 * m.radius_m;
     assert!(free_rc > 1.2 * cap, "uncapped largest core {free_rc} m");
     assert_eq!(free_capped, 0);
-    let capped = {
-        let base_opts = base.clone();
-        WakeOptions {
-            physics: WakePhysics {
-                max_core_radius_over_r: 0.009,
-                ..base_opts.physics
-            },
-            ..base_opts
-        }
-    };
+    let mut capped = base.clone();
+    capped.physics.max_core_radius_over_r = 0.009;
     let (rc, n) = max_core(&capped);
     assert!(rc <= cap * (1.0 + 1e-12), "{rc} > {cap}");
     assert!(n > 0, "the strain correction never reached the cap");
     for bad in [0.0, -1.0, 11.0, f64::NAN] {
-        let o = {
-            let base_opts = base.clone();
-            WakeOptions {
-                physics: WakePhysics {
-                    max_core_radius_over_r: bad,
-                    ..base_opts.physics
-                },
-                ..base_opts
-            }
-        };
+        let mut o = base.clone();
+        o.physics.max_core_radius_over_r = bad;
         let e = o.validate().unwrap_err().to_string();
         assert!(e.contains("wake.max_core_radius_over_r"), "{e}");
     }
@@ -562,30 +486,16 @@ fn core_radius_cap_bounds_the_cores() {
 #[test]
 fn blade_symmetry_marches_the_full_wake_of_a_symmetric_hover() {
     let m = verify::uh60a().unwrap();
-    let opts = WakeOptions {
-        physics: WakePhysics {
-            trailers: 6,
-            revs: 1.0,
-            far_wake_revs: 1.0,
-            ..Default::default()
-        },
-        numerics: WakeNumerics {
-            dpsi_deg: 15.0,
-            initial: hhc::model::rotor::WakeInitial::Prescribed,
-            ..Default::default()
-        },
+    let mut opts = common::wake_opts(6, 1.0, 15.0);
+    opts.physics.far_wake_revs = 1.0;
+    opts.numerics.initial = hhc::model::rotor::WakeInitial::Prescribed;
+    let with_symmetry = |sym: bool| {
+        let mut o = opts.clone();
+        o.physics.blade_symmetry = sym;
+        o
     };
     let run = |sym: bool| {
-        let o = {
-            let base_opts = opts.clone();
-            WakeOptions {
-                physics: WakePhysics {
-                    blade_symmetry: sym,
-                    ..base_opts.physics
-                },
-                ..base_opts
-            }
-        };
+        let o = with_symmetry(sym);
         let mut w = FreeWake::new(&m, &o, Evaluator::DirectF64).unwrap();
         let s = w.run_revs(1.0, |_| {}).unwrap();
         (w, s.ct)
@@ -624,16 +534,7 @@ fn blade_symmetry_marches_the_full_wake_of_a_symmetric_hover() {
     fwd.flight.speed_m_s = 40.0;
     let mut cyc = m.clone();
     cyc.control.cyclic_sin_deg = -2.0;
-    let o = {
-        let base_opts = opts.clone();
-        WakeOptions {
-            physics: WakePhysics {
-                blade_symmetry: true,
-                ..base_opts.physics
-            },
-            ..base_opts
-        }
-    };
+    let o = with_symmetry(true);
     for bad in [fwd, cyc] {
         match FreeWake::new(&bad, &o, Evaluator::DirectF64) {
             Err(e) => assert!(e.to_string().contains("wake.blade_symmetry"), "{e}"),
