@@ -6,9 +6,7 @@ use common::hhc;
 
 use std::path::Path;
 
-fn err(o: &std::process::Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::stderr as err;
 
 #[test]
 fn airfoil_sweep_to_stdout_and_file() {
@@ -138,15 +136,16 @@ fn oscillate_writes_loops_and_rejects_bad_frequency() {
         "--out",
         o_s,
     ];
-    let mut a = base.to_vec();
-    a.extend(["--reduced-frequency", "-0.1"]);
-    let o = hhc(&a);
+    let oscillate = |extra: &[&str]| {
+        let mut a = base.to_vec();
+        a.extend_from_slice(extra);
+        hhc(&a)
+    };
+    let o = oscillate(&["--reduced-frequency", "-0.1"]);
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains("reduced frequency"), "{}", err(&o));
     assert!(!out.exists());
-    let mut a = base.to_vec();
-    a.extend(["--reduced-frequency", "0.1"]);
-    let o = hhc(&a);
+    let o = oscillate(&["--reduced-frequency", "0.1"]);
     assert!(o.status.success(), "{}", err(&o));
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.starts_with("t_s,alpha_deg,cl,cd,cm\n"));
@@ -154,24 +153,20 @@ fn oscillate_writes_loops_and_rejects_bad_frequency() {
     // The plot: three panels of (loop, static table); a plot path equal to --out is refused.
     let plot = d.path().join("loops.svg");
     let same = d.path().join(".").join("loops.csv");
-    let mut a = base.to_vec();
-    a.extend([
+    let o = oscillate(&[
         "--reduced-frequency",
         "0.1",
         "--plot",
         same.to_str().unwrap(),
     ]);
-    let o = hhc(&a);
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains("--plot"), "{}", err(&o));
-    let mut a = base.to_vec();
-    a.extend([
+    let o = oscillate(&[
         "--reduced-frequency",
         "0.1",
         "--plot",
         plot.to_str().unwrap(),
     ]);
-    let o = hhc(&a);
     assert!(o.status.success(), "{}", err(&o));
     let svg = std::fs::read_to_string(&plot).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
@@ -189,20 +184,25 @@ fn rotor_toml(extra: &str) -> String {
     )
 }
 
+/// `hhc aero rotor --model model --out out`.
+fn rotor_run(model: &Path, out: &Path) -> std::process::Output {
+    hhc(&[
+        "aero",
+        "rotor",
+        "--model",
+        model.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
 #[test]
 fn rotor_run_writes_summary_and_inflow() {
     let d = tempfile::tempdir().unwrap();
     let m = d.path().join("m.toml");
     std::fs::write(&m, rotor_toml("")).unwrap();
     let out = d.path().join("out");
-    let o = hhc(&[
-        "aero",
-        "rotor",
-        "--model",
-        m.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = rotor_run(&m, &out);
     assert!(o.status.success(), "{}", err(&o));
     for f in [
         "summary.csv",
@@ -262,14 +262,7 @@ fn rotor_bad_model_exits_2_without_output() {
     ] {
         let m = d.path().join("m.toml");
         std::fs::write(&m, text).unwrap();
-        let o = hhc(&[
-            "aero",
-            "rotor",
-            "--model",
-            m.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = rotor_run(&m, &out);
         assert_eq!(o.status.code(), Some(2), "{}", err(&o));
         assert!(err(&o).contains(msg), "{}", err(&o));
         assert!(!Path::new(&out).exists());

@@ -14,6 +14,34 @@ fn freqs(p: &Path) -> Vec<f64> {
         .collect()
 }
 
+/// `hhc cms modes` with the options `opts`, writing `out`.
+fn modes(opts: &[&str], out: &str) -> std::process::Output {
+    let mut args = vec!["cms", "modes"];
+    args.extend_from_slice(opts);
+    args.extend(["--out", out]);
+    hhc(&args)
+}
+
+/// `hhc cms reduce --method method` of the mass, stiffness and boundary files `[m, k, b]` with
+/// the options `opts`, writing the folder `out`.
+fn reduce(method: &str, [m, k, b]: [&str; 3], opts: &[&str], out: &str) -> std::process::Output {
+    let mut args = vec![
+        "cms",
+        "reduce",
+        "--method",
+        method,
+        "--mass",
+        m,
+        "--stiffness",
+        k,
+        "--boundary",
+        b,
+    ];
+    args.extend_from_slice(opts);
+    args.extend(["--out", out]);
+    hhc(&args)
+}
+
 /// boxbeam -> modes (supported and free-free) -> herting reduce: the reduced model reproduces
 /// the 8 retained modes to 1e-8.
 #[test]
@@ -30,43 +58,30 @@ fn boxbeam_modes_reduce_round_trip() {
         s("bb/fixed.txt"),
     );
     let full_csv = s("full.csv");
-    let o = hhc(&[
-        "cms",
-        "modes",
-        "--mass",
-        &m,
-        "--stiffness",
-        &k,
-        "--fixed",
-        &f,
-        "--count",
-        "8",
-        "--out",
+    let o = modes(
+        &[
+            "--mass",
+            &m,
+            "--stiffness",
+            &k,
+            "--fixed",
+            &f,
+            "--count",
+            "8",
+        ],
         &full_csv,
-    ]);
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let full = freqs(&d.join("full.csv"));
     assert_eq!(full.len(), 8);
     assert!(full[0] > 1.0 && full.windows(2).all(|w| w[1] >= w[0]));
     let red_dir = s("red");
-    let o = hhc(&[
-        "cms",
-        "reduce",
-        "--method",
+    let o = reduce(
         "herting",
-        "--mass",
-        &m,
-        "--stiffness",
-        &k,
-        "--boundary",
-        &b,
-        "--fixed",
-        &f,
-        "--modes",
-        "8",
-        "--out",
+        [&m, &k, &b],
+        &["--fixed", &f, "--modes", "8"],
         &red_dir,
-    ]);
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let red = freqs(&d.join("red/freqs.csv"));
     assert_eq!(red.len(), 6 + 8);
@@ -84,18 +99,10 @@ fn boxbeam_modes_reduce_round_trip() {
     assert_eq!((mr.nrows, mr.ncols), (14, 14));
     // free-free modes of the unsupported beam: 6 rigid-body modes near 0 Hz
     let free_csv = s("free.csv");
-    let o = hhc(&[
-        "cms",
-        "modes",
-        "--mass",
-        &m,
-        "--stiffness",
-        &k,
-        "--count",
-        "7",
-        "--out",
+    let o = modes(
+        &["--mass", &m, "--stiffness", &k, "--count", "7"],
         &free_csv,
-    ]);
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let fr = freqs(&d.join("free.csv"));
     assert!(fr[5] < 1e-2 && fr[6] > 1.0, "{fr:?}");
@@ -169,33 +176,15 @@ fn bad_input_exits_2() {
         ),
     ];
     for (args, why) in cases {
-        let mut a = vec!["cms", "modes"];
-        a.extend(args.iter().copied());
-        a.extend(["--out", out.as_str()]);
-        let o = hhc(&a);
+        let o = modes(&args, &out);
         let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
-        assert!(err.contains(why), "{a:?}: '{err}' lacks '{why}'");
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(why), "{args:?}: '{err}' lacks '{why}'");
     }
     // reduce: more modes than interior DOFs
     let b = w("b.txt", "0\n");
     let r = d.join("r").to_str().unwrap().to_string();
-    let o = hhc(&[
-        "cms",
-        "reduce",
-        "--method",
-        "craig-bampton",
-        "--mass",
-        &m,
-        "--stiffness",
-        &k,
-        "--boundary",
-        &b,
-        "--modes",
-        "2",
-        "--out",
-        &r,
-    ]);
+    let o = reduce("craig-bampton", [&m, &k, &b], &["--modes", "2"], &r);
     assert_eq!(
         o.status.code(),
         Some(2),

@@ -3,56 +3,31 @@
 //! without design.toml, a design made for another plant, a plant identified at another rotor
 //! speed, a step amplitude of 0 or above 3 deg, `--from-responses` together with `--model`.
 
+mod common;
+use common::{expect_exit_2 as expect_bad, hhc_cpu as hhc, stderr};
+
 use hhc::control::StateSpace;
-use hhc::hhc::lqg::examples::{lagged_plant, LAGGED_Y0};
-use hhc::hhc::plant::{Plant, PlantMeta};
+use hhc::hhc::plant::Plant;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn hhc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .env("HHC_BACKEND", "cpu")
-        .output()
-        .expect("run hhc")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// A discrete plant folder of the lagged test plant at one sample per revolution of a rotor
 /// turning at `omega` rad/s.
 fn plant_folder(dir: &Path, omega: f64) -> String {
-    let dt = 2.0 * std::f64::consts::PI / omega;
-    let p = lagged_plant(dt, 3).unwrap();
-    let sys: StateSpace = p.sys.clone();
-    Plant {
-        meta: PlantMeta {
-            dt_s: dt,
-            omega_rad_s: omega,
-            blades: 4,
-            baseline_y: LAGGED_Y0,
-            y_max: p.y_max,
-            u_max_rad: p.u_max_rad,
-            source: "test: lagged plant".into(),
-        },
-        full: sys.clone(),
-        reduced: sys,
-        quasi_static: None,
-    }
-    .write(dir)
-    .unwrap();
-    dir.to_string_lossy().into_owned()
+    common::lagged_plant_folder(dir, 2.0 * std::f64::consts::PI / omega, omega)
 }
 
-fn expect_bad(args: &[&str], out: &Path, needle: &str) {
-    let o = hhc(args);
-    let e = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
-    assert!(e.contains(needle), "{args:?}: '{needle}' not in: {e}");
-    assert!(!e.contains("panicked"), "{e}");
-    assert!(!out.exists(), "{args:?} left {}", out.display());
+/// `hhc design` of the plant folder `plant` with the weights file `weights` into `out`: exits 0.
+fn run_design(plant: &str, weights: &Path, out: &Path) {
+    let d = hhc(&[
+        "design",
+        "--plant",
+        plant,
+        "--weights",
+        weights.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(d.status.code(), Some(0), "{}", stderr(&d));
 }
 
 #[test]
@@ -72,16 +47,7 @@ fn bad_input_exits_2_with_no_output() {
     )
     .unwrap();
     let design = tmp.path().join("design");
-    let d = hhc(&[
-        "design",
-        "--plant",
-        &plant,
-        "--weights",
-        w.to_str().unwrap(),
-        "--out",
-        design.to_str().unwrap(),
-    ]);
-    assert_eq!(d.status.code(), Some(0), "{}", stderr(&d));
+    run_design(&plant, &w, &design);
     let ds = design.to_str().unwrap();
 
     // A design folder with no design.toml.
@@ -128,16 +94,7 @@ fn bad_input_exits_2_with_no_output() {
     // A plant identified at another rotor speed.
     let fast = plant_folder(&tmp.path().join("fast"), 1.5 * omega);
     let dfast = tmp.path().join("dfast");
-    let d = hhc(&[
-        "design",
-        "--plant",
-        &fast,
-        "--weights",
-        w.to_str().unwrap(),
-        "--out",
-        dfast.to_str().unwrap(),
-    ]);
-    assert_eq!(d.status.code(), Some(0), "{}", stderr(&d));
+    run_design(&fast, &w, &dfast);
     expect_bad(
         &[
             "control",

@@ -3,15 +3,11 @@
 //! singular R) exiting 2 with a message naming the matrix, leaving no output file; a problem
 //! without a stabilising solution exits 1.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
+use common::{hhc, stderr};
 
-fn hhc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .output()
-        .expect("run hhc")
-}
+use std::path::Path;
+use std::process::Output;
 
 fn dense(dir: &Path, name: &str, rows: usize, cols: usize, col_major: &[&str]) -> String {
     let mut t = format!("%%MatrixMarket matrix array real general\n{rows} {cols}\n");
@@ -22,10 +18,6 @@ fn dense(dir: &Path, name: &str, rows: usize, cols: usize, col_major: &[&str]) -
     let p = dir.join(name);
     std::fs::write(&p, t).unwrap();
     p.to_string_lossy().into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 struct Carex {
@@ -45,10 +37,46 @@ fn carex(dir: &Path) -> Carex {
     }
 }
 
-fn care_args<'a>(a: &'a str, b: &'a str, q: &'a str, r: &'a str, out: &'a str) -> Vec<&'a str> {
+/// `hhc ctrl EQ` (care or dare) on the matrix files `a`, `b`, `q`, `r`, writing `out`.
+fn riccati_args<'a>(
+    eq: &'a str,
+    a: &'a str,
+    b: &'a str,
+    q: &'a str,
+    r: &'a str,
+    out: &'a str,
+) -> Vec<&'a str> {
     vec![
-        "ctrl", "care", "--a", a, "--b", b, "--q", q, "--r", r, "--out", out,
+        "ctrl", eq, "--a", a, "--b", b, "--q", q, "--r", r, "--out", out,
     ]
+}
+
+fn care_args<'a>(a: &'a str, b: &'a str, q: &'a str, r: &'a str, out: &'a str) -> Vec<&'a str> {
+    riccati_args("care", a, b, q, r, out)
+}
+
+/// `hhc ctrl hsvd` of the system folder `sys` into `out`, with `--plot plot` when given.
+fn hsvd(sys: &Path, out: &Path, plot: Option<&Path>) -> Output {
+    let mut args = vec![
+        "ctrl",
+        "hsvd",
+        "--sys",
+        sys.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    if let Some(p) = plot {
+        args.extend(["--plot", p.to_str().unwrap()]);
+    }
+    hhc(&args)
+}
+
+/// `hhc ctrl balred` of the system folder `sys` with the options `opts` into `out`.
+fn balred(sys: &Path, opts: &[&str], out: &Path) -> Output {
+    let mut args = vec!["ctrl", "balred", "--sys", sys.to_str().unwrap()];
+    args.extend_from_slice(opts);
+    args.extend(["--out", out.to_str().unwrap()]);
+    hhc(&args)
 }
 
 #[test]
@@ -66,20 +94,14 @@ fn care_carex_1_1_through_the_binary() {
     assert!(text.contains("closed-loop eigenvalues"), "{text}");
     assert_eq!(text.lines().count(), 3);
     // dare on the same files (A = shift, stabilisable) also succeeds.
-    let o = hhc(&[
-        "ctrl",
+    let o = hhc(&riccati_args(
         "dare",
-        "--a",
         &c.a,
-        "--b",
         &c.b,
-        "--q",
         &c.q,
-        "--r",
         &c.r,
-        "--out",
         out.to_str().unwrap(),
-    ]);
+    ));
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
@@ -137,20 +159,7 @@ fn no_stabilizing_solution_exits_1() {
     let q = dense(d.path(), "Q.mtx", 2, 2, &["1", "0", "0", "1"]);
     let r = dense(d.path(), "R.mtx", 1, 1, &["1"]);
     let out = d.path().join("X.mtx");
-    let o = hhc(&[
-        "ctrl",
-        "care",
-        "--a",
-        &a,
-        "--b",
-        &b,
-        "--q",
-        &q,
-        "--r",
-        &r,
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = hhc(&care_args(&a, &b, &q, &r, out.to_str().unwrap()));
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("no stabilizing solution"),
@@ -186,16 +195,7 @@ fn lyap_hsvd_balred_through_the_binary() {
     assert!((xv - 0.25).abs() < 1e-16);
     let h = d.path().join("hsv.csv");
     let hp = d.path().join("hsv.svg");
-    let o = hhc(&[
-        "ctrl",
-        "hsvd",
-        "--sys",
-        sys.to_str().unwrap(),
-        "--out",
-        h.to_str().unwrap(),
-        "--plot",
-        hp.to_str().unwrap(),
-    ]);
+    let o = hsvd(&sys, &h, Some(&hp));
     assert!(o.status.success(), "{}", stderr(&o));
     let svg = std::fs::read_to_string(&hp).unwrap();
     assert_eq!(svg.matches("<polyline").count(), 1);
@@ -205,18 +205,7 @@ fn lyap_hsvd_balred_through_the_binary() {
     assert_eq!(rows[0], "hsv");
     assert!((rows[1].parse::<f64>().unwrap() - 0.25).abs() < 1e-15);
     let red = d.path().join("red");
-    let o = hhc(&[
-        "ctrl",
-        "balred",
-        "--sys",
-        sys.to_str().unwrap(),
-        "--order",
-        "1",
-        "--method",
-        "matchdc",
-        "--out",
-        red.to_str().unwrap(),
-    ]);
+    let o = balred(&sys, &["--order", "1", "--method", "matchdc"], &red);
     assert!(o.status.success(), "{}", stderr(&o));
     for f in ["A.mtx", "B.mtx", "C.mtx", "D.mtx", "hsv.csv", "hsv.svg"] {
         assert!(red.join(f).exists(), "{f}");
@@ -224,48 +213,16 @@ fn lyap_hsvd_balred_through_the_binary() {
     let svg = std::fs::read_to_string(red.join("hsv.svg")).unwrap();
     assert!(svg.contains(">kept: 1 states<"), "{svg}");
     // --plot on the --out path is refused before anything is written.
-    let o = hhc(&[
-        "ctrl",
-        "hsvd",
-        "--sys",
-        sys.to_str().unwrap(),
-        "--out",
-        hp.to_str().unwrap(),
-        "--plot",
-        hp.to_str().unwrap(),
-    ]);
+    let o = hsvd(&sys, &hp, Some(&hp));
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(std::fs::read_to_string(&hp).unwrap().starts_with("<svg"));
     // Bad: order above n, missing folder, B with the wrong row count.
-    let o = hhc(&[
-        "ctrl",
-        "balred",
-        "--sys",
-        sys.to_str().unwrap(),
-        "--order",
-        "3",
-        "--out",
-        red.to_str().unwrap(),
-    ]);
+    let o = balred(&sys, &["--order", "3"], &red);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    let o = hhc(&[
-        "ctrl",
-        "hsvd",
-        "--sys",
-        "/nonexistent/sys",
-        "--out",
-        h.to_str().unwrap(),
-    ]);
+    let o = hsvd(Path::new("/nonexistent/sys"), &h, None);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     dense(&sys, "B.mtx", 2, 1, &["1", "1"]);
-    let o = hhc(&[
-        "ctrl",
-        "hsvd",
-        "--sys",
-        sys.to_str().unwrap(),
-        "--out",
-        h.to_str().unwrap(),
-    ]);
+    let o = hsvd(&sys, &h, None);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("B ("), "{}", stderr(&o));
 }

@@ -3,45 +3,16 @@
 //! optimum), and bad input — a missing or mismatched matrix, NaN weights, a population below 4,
 //! an amplitude limit of 0 deg, no --plant — exits 2 naming the file or flag with no output left.
 
-use hhc::control::StateSpace;
-use hhc::hhc::lqg::examples::{lagged_plant, LAGGED_Y0};
+mod common;
+use common::{expect_exit_2 as expect_bad, hhc_cpu as hhc, stderr};
+
+use hhc::hhc::lqg::examples::lagged_plant;
 use hhc::hhc::lqg::read_design;
-use hhc::hhc::plant::{Plant, PlantMeta};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn hhc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .env("HHC_BACKEND", "cpu")
-        .output()
-        .expect("run hhc")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// A discrete plant folder (dt = 0.05 s) of the lagged test plant.
 fn plant_folder(dir: &Path) -> String {
-    let p = lagged_plant(0.05, 3).unwrap();
-    let sys: StateSpace = p.sys.clone();
-    let plant = Plant {
-        meta: PlantMeta {
-            dt_s: 0.05,
-            omega_rad_s: 27.0,
-            blades: 4,
-            baseline_y: LAGGED_Y0,
-            y_max: p.y_max,
-            u_max_rad: p.u_max_rad,
-            source: "test: lagged plant".into(),
-        },
-        full: sys.clone(),
-        reduced: sys,
-        quasi_static: None,
-    };
-    plant.write(dir).unwrap();
-    dir.to_string_lossy().into_owned()
+    common::lagged_plant_folder(dir, 0.05, 27.0)
 }
 
 #[test]
@@ -107,67 +78,25 @@ fn design_writes_the_folder_and_the_compensator_reads_back() {
     assert!(err <= 1e-6 * scale, "{err:e} vs {scale:e}");
 }
 
-fn expect_bad(args: &[&str], out: &Path, needle: &str) {
-    let o = hhc(args);
-    let e = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
-    assert!(e.contains(needle), "{args:?}: '{needle}' not in: {e}");
-    assert!(!out.exists(), "{args:?}: output left behind");
-}
-
 #[test]
 fn bad_input_exits_2_naming_the_file_or_flag() {
     let tmp = tempfile::tempdir().unwrap();
     let plant = plant_folder(&tmp.path().join("plant"));
     let out = tmp.path().join("out");
     let o = out.to_str().unwrap();
-    expect_bad(
-        &["design", "--plant", &plant, "--ga-pop", "3", "--out", o],
-        &out,
-        "--ga-pop",
-    );
-    expect_bad(
-        &[
-            "design",
-            "--plant",
-            &plant,
-            "--ga-amp-limit-deg",
-            "0",
-            "--out",
-            o,
-        ],
-        &out,
-        "--ga-amp-limit-deg",
-    );
-    expect_bad(
-        &[
-            "design",
-            "--plant",
-            &plant,
-            "--sensitivity-weight=-1",
-            "--out",
-            o,
-        ],
-        &out,
-        "--sensitivity-weight",
-    );
-    expect_bad(
-        &["design", "--plant", &plant, "--alpha-max=-4", "--out", o],
-        &out,
-        "--alpha-max",
-    );
-    expect_bad(
-        &[
-            "design",
-            "--plant",
-            &plant,
-            "--measured-weight=nan",
-            "--out",
-            o,
-        ],
-        &out,
-        "--measured-weight",
-    );
+    // One bad flag value each, named in the message.
+    for (flag, needle) in [
+        (&["--ga-pop", "3"][..], "--ga-pop"),
+        (&["--ga-amp-limit-deg", "0"], "--ga-amp-limit-deg"),
+        (&["--sensitivity-weight=-1"], "--sensitivity-weight"),
+        (&["--alpha-max=-4"], "--alpha-max"),
+        (&["--measured-weight=nan"], "--measured-weight"),
+    ] {
+        let mut args = vec!["design", "--plant", &plant];
+        args.extend_from_slice(flag);
+        args.extend(["--out", o]);
+        expect_bad(&args, &out, needle);
+    }
     let w = tmp.path().join("w.toml");
     std::fs::write(
         &w,

@@ -9,15 +9,10 @@ use hhc::hhc::identify::StepData;
 use hhc::hhc::plant::Plant;
 use hhc::hhc::{INPUT_NAMES, OUTPUT_NAMES};
 use nalgebra::DMatrix;
-use std::path::Path;
-use std::process::{Command, Output};
+use std::path::{Path, PathBuf};
 
-fn hhc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .output()
-        .expect("run hhc")
-}
+mod common;
+use common::hhc;
 
 const AMP: f64 = 0.008726646259971648; // 0.5 deg
 
@@ -118,6 +113,21 @@ fn expect_bad(src: &Path, out: &Path, extra: &[&str], needle: &str) {
     assert!(!out.exists(), "{needle}: output left behind");
 }
 
+/// The responses written into `tmp/name` with the file `file` rewritten by `edit`.
+fn edited_responses(
+    tmp: &Path,
+    name: &str,
+    file: &str,
+    edit: impl FnOnce(&str) -> String,
+) -> PathBuf {
+    let src = tmp.join(name);
+    write_responses(&src);
+    let p = src.join(file);
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(&p, edit(&text)).unwrap();
+    src
+}
+
 #[test]
 fn bad_input_exits_2_and_writes_nothing() {
     let tmp = tempfile::tempdir().unwrap();
@@ -127,31 +137,21 @@ fn bad_input_exits_2_and_writes_nothing() {
     std::fs::remove_file(src.join("step_th_s_Np1.csv")).unwrap();
     expect_bad(&src, &out, &[], "step_th_s_Np1.csv");
 
-    let src = tmp.path().join("r2");
-    write_responses(&src);
-    let p = src.join("step_th_c_N.csv");
-    let text = std::fs::read_to_string(&p).unwrap();
-    let mut lines: Vec<String> = text.lines().map(String::from).collect();
-    lines[5] = "0.2,NaN,0,0,0,0,0".into();
-    std::fs::write(&p, lines.join("\n")).unwrap();
+    let src = edited_responses(tmp.path(), "r2", "step_th_c_N.csv", |text| {
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        lines[5] = "0.2,NaN,0,0,0,0,0".into();
+        lines.join("\n")
+    });
     expect_bad(&src, &out, &[], "step_th_c_N.csv");
 
-    let src = tmp.path().join("r3");
-    write_responses(&src);
-    let p = src.join("responses.toml");
-    let t = std::fs::read_to_string(&p)
-        .unwrap()
-        .replacen(&format!("{AMP}"), "0.0", 1);
-    std::fs::write(&p, t).unwrap();
+    let src = edited_responses(tmp.path(), "r3", "responses.toml", |t| {
+        t.replacen(&format!("{AMP}"), "0.0", 1)
+    });
     expect_bad(&src, &out, &[], "amplitude");
 
-    let src = tmp.path().join("r4");
-    write_responses(&src);
-    let p = src.join("step_th_s_Nm1.csv");
-    let t = std::fs::read_to_string(&p)
-        .unwrap()
-        .replacen("\n0.1,", "\n0.12,", 1);
-    std::fs::write(&p, t).unwrap();
+    let src = edited_responses(tmp.path(), "r4", "step_th_s_Nm1.csv", |t| {
+        t.replacen("\n0.1,", "\n0.12,", 1)
+    });
     expect_bad(&src, &out, &[], "t_s");
 
     let src = tmp.path().join("r5");

@@ -1,16 +1,11 @@
 //! `hhc induce` through the binary: a good run, and bad input that exits 2 with a message naming
 //! the file, line and column, leaving no output file.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
+use common::hhc_cpu as hhc;
 
-fn hhc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .env("HHC_BACKEND", "cpu")
-        .output()
-        .expect("run hhc")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
@@ -18,19 +13,19 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
     p.to_string_lossy().into_owned()
 }
 
-const SEG_HEADER: &str = "x1,y1,z1,x2,y2,z2,gamma,rc\n";
-
-#[test]
-fn good_run_writes_one_row_per_point() {
+/// `hhc induce` run by `run` on a fresh folder holding `s.csv` (text `seg`) and `p.csv` (text
+/// `pts`), writing `v.csv`, with `extra` arguments: the folder, the output path and the output.
+fn induce(
+    run: fn(&[&str]) -> Output,
+    seg: &str,
+    pts: &str,
+    extra: &[&str],
+) -> (tempfile::TempDir, PathBuf, Output) {
     let d = tempfile::tempdir().unwrap();
-    let s = write(
-        d.path(),
-        "s.csv",
-        &format!("{SEG_HEADER}-100,0,0,100,0,0,6.283185307179586,0\n"),
-    );
-    let p = write(d.path(), "p.csv", "x,y,z\n0,0,1\n0,0,2\n5,0,0.5\n");
+    let s = write(d.path(), "s.csv", seg);
+    let p = write(d.path(), "p.csv", pts);
     let out = d.path().join("v.csv");
-    let o = hhc(&[
+    let mut args = vec![
         "induce",
         "--segments",
         &s,
@@ -38,9 +33,22 @@ fn good_run_writes_one_row_per_point() {
         &p,
         "--out",
         out.to_str().unwrap(),
-        "--core",
-        "none",
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    (d, out, o)
+}
+
+const SEG_HEADER: &str = "x1,y1,z1,x2,y2,z2,gamma,rc\n";
+
+#[test]
+fn good_run_writes_one_row_per_point() {
+    let (_d, out, o) = induce(
+        hhc,
+        &format!("{SEG_HEADER}-100,0,0,100,0,0,6.283185307179586,0\n"),
+        "x,y,z\n0,0,1\n0,0,2\n5,0,0.5\n",
+        &["--core", "none"],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&out).unwrap();
     let rows: Vec<&str> = text.lines().collect();
@@ -66,19 +74,7 @@ fn good_run_writes_one_row_per_point() {
 }
 
 fn expect_bad(seg: &str, pts: &str, needles: &[&str]) {
-    let d = tempfile::tempdir().unwrap();
-    let s = write(d.path(), "s.csv", seg);
-    let p = write(d.path(), "p.csv", pts);
-    let out = d.path().join("v.csv");
-    let o = hhc(&[
-        "induce",
-        "--segments",
-        &s,
-        "--points",
-        &p,
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (d, out, o) = induce(hhc, seg, pts, &[]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "stderr: {err}");
     for n in needles {
@@ -163,28 +159,12 @@ fn missing_file() {
 #[test]
 fn gpu_backend_without_adapter_or_with_one() {
     // `--backend gpu`: exit 2 with a clear message when no adapter exists, success otherwise.
-    let d = tempfile::tempdir().unwrap();
-    let s = write(
-        d.path(),
-        "s.csv",
+    let (_d, out, o) = induce(
+        common::hhc,
         &format!("{SEG_HEADER}0,0,0,1,0,0,1,0.1\n"),
+        "x,y,z\n0,0,1\n",
+        &["--backend", "gpu"],
     );
-    let p = write(d.path(), "p.csv", "x,y,z\n0,0,1\n");
-    let out = d.path().join("v.csv");
-    let o = Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args([
-            "induce",
-            "--segments",
-            &s,
-            "--points",
-            &p,
-            "--out",
-            out.to_str().unwrap(),
-            "--backend",
-            "gpu",
-        ])
-        .output()
-        .unwrap();
     if hhc::compute::gpu::any_context().is_ok() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     } else {

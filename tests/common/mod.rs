@@ -108,3 +108,55 @@ pub fn hhc(args: &[&str]) -> std::process::Output {
         .output()
         .expect("run hhc")
 }
+
+/// Run the `hhc` binary with `args` on the CPU backend (`HHC_BACKEND=cpu`) and capture its
+/// output.
+pub fn hhc_cpu(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_hhc"))
+        .args(args)
+        .env("HHC_BACKEND", "cpu")
+        .output()
+        .expect("run hhc")
+}
+
+/// The standard error of a finished command, as text.
+pub fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A plant folder in `dir` of the lagged test plant (`hhc::hhc::lqg::examples::lagged_plant`,
+/// 3 states) sampled every `dt_s` on a 4-bladed rotor turning at `omega_rad_s`; returns `dir`.
+pub fn lagged_plant_folder(dir: &std::path::Path, dt_s: f64, omega_rad_s: f64) -> String {
+    use hhc::hhc::lqg::examples::{lagged_plant, LAGGED_Y0};
+    use hhc::hhc::plant::{Plant, PlantMeta};
+    let p = lagged_plant(dt_s, 3).unwrap();
+    let sys: hhc::control::StateSpace = p.sys.clone();
+    Plant {
+        meta: PlantMeta {
+            dt_s,
+            omega_rad_s,
+            blades: 4,
+            baseline_y: LAGGED_Y0,
+            y_max: p.y_max,
+            u_max_rad: p.u_max_rad,
+            source: "test: lagged plant".into(),
+        },
+        full: sys.clone(),
+        reduced: sys,
+        quasi_static: None,
+    }
+    .write(dir)
+    .unwrap();
+    dir.to_string_lossy().into_owned()
+}
+
+/// Runs `hhc args` (CPU backend) and checks that it exits 2 with `needle` in its message, no
+/// panic, and nothing at `out`.
+pub fn expect_exit_2(args: &[&str], out: &std::path::Path, needle: &str) {
+    let o = hhc_cpu(args);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+    assert!(e.contains(needle), "{args:?}: '{needle}' not in: {e}");
+    assert!(!e.contains("panicked"), "{args:?}: {e}");
+    assert!(!out.exists(), "{args:?} left {}", out.display());
+}
