@@ -14,17 +14,8 @@ fn run(args: &[&str]) -> Output {
     hhc().args(args).output().unwrap()
 }
 
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-fn s(p: &Path) -> String {
-    p.to_str().unwrap().to_string()
-}
+mod common;
+use common::{all_output as text, path_string as s};
 
 /// Every file and folder under `dir`, sorted.
 fn listing(dir: &Path) -> Vec<PathBuf> {

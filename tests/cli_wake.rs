@@ -178,10 +178,18 @@ fn batch_run_reports_progress_per_revolution() {
     }
     let hist = std::fs::read_to_string(out.join("history.csv")).unwrap();
     assert!(hist.starts_with("step,psi_deg,ct,cq,gamma_max_m2_s,segments,step_wall_s,clipped\n"));
-    for l in hist.lines().skip(1) {
-        let t: f64 = l.split(',').nth(6).unwrap().parse().unwrap();
-        assert!((0.0..60.0).contains(&t), "{l}");
+    for t in common::csv_column::<f64>(&hist, "step_wall_s") {
+        assert!((0.0..60.0).contains(&t), "step wall time {t} s");
     }
+}
+
+/// The number that follows `marker` in `text` (up to the next space).
+fn number_after<T: std::str::FromStr>(text: &str, marker: &str) -> T {
+    text.split(marker)
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no number after '{marker}' in: {text}"))
 }
 
 /// history.csv's `clipped` column counts the node velocities the blow-up guard clipped in each
@@ -209,18 +217,9 @@ fn history_counts_clipped_nodes_per_step() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let err = String::from_utf8_lossy(&o.stderr);
-    let total: usize = err
-        .split("the blow-up guard clipped ")
-        .nth(1)
-        .and_then(|t| t.split(' ').next())
-        .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("no clip warning: {err}"));
+    let total: usize = number_after(&err, "the blow-up guard clipped ");
     let hist = std::fs::read_to_string(out.join("cases/0000/history.csv")).unwrap();
-    let per_step: Vec<usize> = hist
-        .lines()
-        .skip(1)
-        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
-        .collect();
+    let per_step: Vec<usize> = common::csv_column(&hist, "clipped");
     assert_eq!(per_step.len(), 24);
     assert!(total > 0);
     assert_eq!(per_step.iter().sum::<usize>(), total, "{hist}");
@@ -344,18 +343,9 @@ fn hover_writes_the_time_averaged_tip_vortex() {
     let o = hover_run_with("2", "30", &["--average-revs", "1"], &out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
-    let mean_ct: f64 = stdout
-        .split("mean over the last 1 revolutions: C_T = ")
-        .nth(1)
-        .and_then(|t| t.split(' ').next())
-        .and_then(|v| v.parse().ok())
-        .unwrap_or_else(|| panic!("{stdout}"));
+    let mean_ct: f64 = number_after(&stdout, "mean over the last 1 revolutions: C_T = ");
     let hist = std::fs::read_to_string(out.join("history.csv")).unwrap();
-    let ct: Vec<f64> = hist
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
-        .collect();
+    let ct: Vec<f64> = common::csv_column(&hist, "ct");
     let last: f64 = ct[12..].iter().sum::<f64>() / 12.0;
     assert!(
         (mean_ct - last).abs() <= 1e-7 * last.abs(),

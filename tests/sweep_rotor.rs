@@ -3,7 +3,7 @@
 //! sweep of the thesis (sweeps/fan_kpl.toml) against its finding.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
 const SWEEPS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/");
 
@@ -11,17 +11,8 @@ fn hhc() -> Command {
     Command::new(env!("CARGO_BIN_EXE_hhc"))
 }
 
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-fn s(p: &Path) -> String {
-    p.to_str().unwrap().to_string()
-}
+mod common;
+use common::{all_output as text, path_string as s};
 
 /// Bad rotor overrides and rotor-kind settings: each exits 2 naming the key (and the value or
 /// limit), prints no panic, and creates no output folder; the sweeps that would run trims or
@@ -130,19 +121,6 @@ fn bad_rotor_inputs_exit_2_before_any_case_runs() {
     }
 }
 
-/// One summary column by name, per case.
-fn column(summary: &str, name: &str) -> Vec<f64> {
-    let mut lines = summary.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let k = head
-        .iter()
-        .position(|h| *h == name)
-        .unwrap_or_else(|| panic!("no column {name} in {head:?}"));
-    lines
-        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
-        .collect()
-}
-
 /// The thesis's Fig. 2.4 sweep (sweeps/fan_kpl.toml, K_pl = 62,631 / 187,792 / 225,000 /
 /// 4,500,000 lbf/ft) at the nominal speed only (its `ratios` replaced by `[1.0]`: about 1-4 s a
 /// case in a dev build, against 20 s for the file's 13 speeds; the branches are named at the
@@ -172,15 +150,15 @@ fn fan_kpl_torsion_rises_with_pitch_link_stiffness() {
         .unwrap();
     assert!(o.status.success(), "{}", text(&o));
     let sum = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-    let kpl = column(&sum, "pitch_link.stiffness_lb_per_ft");
+    let kpl = common::csv_column::<f64>(&sum, "pitch_link.stiffness_lb_per_ft");
     assert_eq!(kpl, vec![62631.0, 187792.0, 225000.0, 4500000.0]);
-    let tors = column(&sum, "torsion1_per_rev");
+    let tors = common::csv_column::<f64>(&sum, "torsion1_per_rev");
     eprintln!("torsion1 per rev: {tors:?}");
     for w in tors.windows(2) {
         assert!(w[1] > w[0], "torsion1 must rise with K_pl: {tors:?}");
     }
     for b in ["lag1", "flap1", "flap2"] {
-        let f = column(&sum, &format!("{b}_per_rev"));
+        let f = common::csv_column::<f64>(&sum, &format!("{b}_per_rev"));
         let spread = (f[3] - f[0]).abs() / f[2];
         eprintln!("{b} per rev: {f:?} (spread {spread:.2e})");
         assert!(spread < 1e-4, "{b} moves with K_pl: {f:?}");

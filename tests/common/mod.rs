@@ -124,6 +124,36 @@ pub fn stderr(o: &std::process::Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// The standard output and then the standard error of a finished command, as one text.
+pub fn all_output(o: &std::process::Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// A path as an owned string (for argument lists).
+pub fn path_string(p: &std::path::Path) -> String {
+    p.to_str().unwrap().to_string()
+}
+
+/// The values of the CSV column `name` (found in the header line), one per data row.
+pub fn csv_column<T: std::str::FromStr>(csv: &str, name: &str) -> Vec<T>
+where
+    T::Err: std::fmt::Debug,
+{
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let k = head
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {head:?}"));
+    lines
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
 /// A plant folder in `dir` of the lagged test plant (`hhc::hhc::lqg::examples::lagged_plant`,
 /// 3 states) sampled every `dt_s` on a 4-bladed rotor turning at `omega_rad_s`; returns `dir`.
 pub fn lagged_plant_folder(dir: &std::path::Path, dt_s: f64, omega_rad_s: f64) -> String {
