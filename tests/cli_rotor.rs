@@ -90,22 +90,7 @@ fn bad_rotor_files_exit_2_naming_the_field() {
     let d = tempfile::tempdir().unwrap();
     for (k, (from, to, field)) in cases.iter().enumerate() {
         assert!(UH60A.contains(from), "{from}");
-        let file = d.path().join(format!("bad{k}.toml"));
-        std::fs::write(&file, UH60A.replacen(from, to, 1)).unwrap();
-        let out = d.path().join(format!("out{k}"));
-        let o = hhc(&[
-            "rotor",
-            "fan",
-            "--model",
-            &file.to_string_lossy(),
-            "--ratios",
-            "1:1:1",
-            "--out",
-            &out.to_string_lossy(),
-        ]);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{field}: {err}");
-        assert!(err.contains(field), "{field}: {err}");
-        assert!(!out.exists(), "{field}: output folder left");
+        let text = UH60A.replacen(from, to, 1);
+        common::expect_bad_rotor_file(d.path(), k, &text, "fan", &["--ratios", "1:1:1"], field);
     }
 }

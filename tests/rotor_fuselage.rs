@@ -11,7 +11,6 @@
 //! uniform inflow, 4 deg steps) as in `tests/rotor_aeroelastic.rs`.
 
 mod common;
-use common::hhc;
 
 use hhc::model::condition::Condition;
 use hhc::model::parts::Fuselage;
@@ -290,22 +289,8 @@ fn bad_fuselage_input_exits_2_naming_the_key() {
         ("dir = \"fus\"\nbogus = 1", "bogus"),
     ];
     for (k, (keys, field)) in cases.iter().enumerate() {
-        let file = d.path().join(format!("bad{k}.toml"));
         let text = format!("{UH60A}\n[fuselage]\n{keys}\nshaft_base_m = [0.0, 0.0, -1.0]\n");
-        std::fs::write(&file, text).unwrap();
-        let out = d.path().join(format!("out{k}"));
-        let o = hhc(&[
-            "rotor",
-            "trim",
-            "--model",
-            &file.to_string_lossy(),
-            "--out",
-            &out.to_string_lossy(),
-        ]);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{field}: {err}");
-        assert!(err.contains(field), "{field}: {err}");
-        assert!(!out.exists(), "{field}: output folder left");
+        common::expect_bad_rotor_file(d.path(), k, &text, "trim", &[], field);
     }
     // the relative folder is read from the rotor file's folder, wherever the command runs
     let good = d.path().join("good.toml");

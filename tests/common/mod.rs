@@ -190,3 +190,27 @@ pub fn expect_exit_2(args: &[&str], out: &std::path::Path, needle: &str) {
     assert!(!e.contains("panicked"), "{args:?}: {e}");
     assert!(!out.exists(), "{args:?} left {}", out.display());
 }
+
+/// Writes the rotor file `text` as `dir/bad{k}.toml`, runs `hhc rotor SUB --model FILE OPTS --out
+/// dir/out{k}` and checks that it exits 2 with `field` in the message and no output folder.
+pub fn expect_bad_rotor_file(
+    dir: &std::path::Path,
+    k: usize,
+    text: &str,
+    sub: &str,
+    opts: &[&str],
+    field: &str,
+) {
+    let file = dir.join(format!("bad{k}.toml"));
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join(format!("out{k}"));
+    let (file_s, out_s) = (file.to_string_lossy(), out.to_string_lossy());
+    let mut args = vec!["rotor", sub, "--model", &file_s];
+    args.extend_from_slice(opts);
+    args.extend(["--out", &out_s]);
+    let o = hhc(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{field}: {err}");
+    assert!(err.contains(field), "{field}: {err}");
+    assert!(!out.exists(), "{field}: output folder left");
+}
