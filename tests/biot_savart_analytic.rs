@@ -115,45 +115,12 @@ fn core_laws_follow_their_formulas() {
     }
 }
 
-fn random(ns: usize, np: usize, seed: u64) -> (Segments<f64>, Points<f64>) {
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut s = Segments::with_capacity(ns);
-    for _ in 0..ns {
-        let a = [
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        ];
-        let b = [
-            a[0] + rng.random_range(-0.2..0.2),
-            a[1] + 0.05,
-            a[2] + rng.random_range(-0.2..0.2),
-        ];
-        s.push(
-            a,
-            b,
-            rng.random_range(-1.0..1.0),
-            rng.random_range(0.0..0.05),
-        );
-    }
-    let mut p = Points::default();
-    for _ in 0..np {
-        p.push([
-            rng.random_range(-1.2..1.2),
-            rng.random_range(-1.2..1.2),
-            rng.random_range(-1.2..1.2),
-        ]);
-    }
-    (s, p)
-}
-
 /// f32 CPU kernel against the f64 reference: max|dv| / max|v| <= 1e-4, every core law, sizes that
 /// are not multiples of the block size.
 #[test]
 fn f32_kernel_matches_f64_reference() {
     for &(ns, np) in &[(1usize, 1usize), (7, 17), (129, 33), (500, 301)] {
-        let (s, p) = random(ns, np, (ns * 1000 + np) as u64);
+        let (s, p) = common::random_geometry(ns, np, (ns * 1000 + np) as u64);
         for core in [
             CoreModel::Vatistas,
             CoreModel::LambOseen,
@@ -170,7 +137,7 @@ fn f32_kernel_matches_f64_reference() {
 /// Empty inputs are valid and give an empty (or zero) answer.
 #[test]
 fn empty_inputs() {
-    let (s, p) = random(10, 10, 1);
+    let (s, p) = common::random_geometry(10, 10, 1);
     let none = Segments::<f64>::default();
     let v = cpu_f32::induce(&none.to_f32(), &p.to_f32(), CoreModel::Vatistas);
     assert_eq!(v.len(), 10);

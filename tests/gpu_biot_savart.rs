@@ -9,35 +9,7 @@ use hhc::compute::biot_savart::{cpu_f32, gpu, induce_f32, CoreModel, Points, Seg
 use hhc::compute::Backend;
 
 fn random(ns: usize, np: usize, seed: u64) -> (Segments<f32>, Points<f32>) {
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut s = Segments::with_capacity(ns);
-    for _ in 0..ns {
-        let a = [
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        ];
-        let b = [
-            a[0] + rng.random_range(-0.2..0.2),
-            a[1] + 0.05,
-            a[2] + rng.random_range(-0.2..0.2),
-        ];
-        s.push(
-            a,
-            b,
-            rng.random_range(-1.0..1.0),
-            rng.random_range(0.0..0.05),
-        );
-    }
-    let mut p = Points::default();
-    for _ in 0..np {
-        p.push([
-            rng.random_range(-1.2..1.2),
-            rng.random_range(-1.2..1.2),
-            rng.random_range(-1.2..1.2),
-        ]);
-    }
+    let (s, p) = common::random_geometry(ns, np, seed);
     (s.to_f32(), p.to_f32())
 }
 

@@ -214,3 +214,47 @@ pub fn expect_bad_rotor_file(
     assert!(err.contains(field), "{field}: {err}");
     assert!(!out.exists(), "{field}: output folder left");
 }
+
+/// Seeded random Biot-Savart test geometry: `ns` segments starting in the box [-1, 1]^3, each
+/// about 0.05 m along y and up to 0.2 m along x and z, circulation in [-1, 1], core radius in
+/// [0, 0.05]; `np` points in [-1.2, 1.2]^3.
+pub fn random_geometry(
+    ns: usize,
+    np: usize,
+    seed: u64,
+) -> (
+    hhc::compute::biot_savart::Segments<f64>,
+    hhc::compute::biot_savart::Points<f64>,
+) {
+    use hhc::compute::biot_savart::{Points, Segments};
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut s = Segments::with_capacity(ns);
+    for _ in 0..ns {
+        let a = [
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        ];
+        let b = [
+            a[0] + rng.random_range(-0.2..0.2),
+            a[1] + 0.05,
+            a[2] + rng.random_range(-0.2..0.2),
+        ];
+        s.push(
+            a,
+            b,
+            rng.random_range(-1.0..1.0),
+            rng.random_range(0.0..0.05),
+        );
+    }
+    let mut p = Points::default();
+    for _ in 0..np {
+        p.push([
+            rng.random_range(-1.2..1.2),
+            rng.random_range(-1.2..1.2),
+            rng.random_range(-1.2..1.2),
+        ]);
+    }
+    (s, p)
+}
