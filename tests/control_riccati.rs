@@ -131,12 +131,18 @@ fn check_dare(n: usize, seed: u64, cross: bool) {
     );
 }
 
+/// `check(n, seed, cross)` on the small and medium sizes: seeds `base + k` without the cross
+/// term, `base + 100 + k` with it.
+fn small_and_medium(base: u64, check: fn(usize, u64, bool)) {
+    for (k, &n) in [2usize, 3, 4, 6, 9, 14, 25, 40].iter().enumerate() {
+        check(n, base + k as u64, false);
+        check(n, base + 100 + k as u64, true);
+    }
+}
+
 #[test]
 fn care_random_stabilizable_small_and_medium() {
-    for (k, &n) in [2usize, 3, 4, 6, 9, 14, 25, 40].iter().enumerate() {
-        check_care(n, 100 + k as u64, false);
-        check_care(n, 200 + k as u64, true);
-    }
+    small_and_medium(100, check_care);
 }
 
 #[test]
@@ -146,10 +152,7 @@ fn care_random_stabilizable_n150() {
 
 #[test]
 fn dare_random_stabilizable_small_and_medium() {
-    for (k, &n) in [2usize, 3, 4, 6, 9, 14, 25, 40].iter().enumerate() {
-        check_dare(n, 300 + k as u64, false);
-        check_dare(n, 400 + k as u64, true);
-    }
+    small_and_medium(300, check_dare);
 }
 
 #[test]
@@ -165,6 +168,21 @@ fn assert_close(x: &DMatrix<f64>, xref: &DMatrix<f64>, tol: f64, what: &str) {
     );
 }
 
+/// Every entry of `x` within `tol` of `xref`'s, relative to that entry.
+fn assert_close_entrywise(x: &DMatrix<f64>, xref: &DMatrix<f64>, tol: f64, what: &str) {
+    assert_eq!(x.shape(), xref.shape(), "{what}");
+    for i in 0..xref.nrows() {
+        for j in 0..xref.ncols() {
+            let e = (x[(i, j)] - xref[(i, j)]).abs() / xref[(i, j)].abs();
+            assert!(
+                e <= tol,
+                "{what} X[{i},{j}] = {}: rel error {e:.3e}",
+                x[(i, j)]
+            );
+        }
+    }
+}
+
 /// CAREX 1.1 (Kenney, Laub, Wette 1990): X = [2 1; 1 2].
 #[test]
 fn carex_1_1_published_solution() {
@@ -176,13 +194,7 @@ fn carex_1_1_published_solution() {
         None,
     )
     .unwrap();
-    for (i, j, v) in [(0, 0, 2.0), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 2.0)] {
-        assert!(
-            (x[(i, j)] - v).abs() <= 1e-12 * v,
-            "X[{i},{j}] = {}",
-            x[(i, j)]
-        );
-    }
+    assert_close_entrywise(&x, &m(2, 2, &[2.0, 1.0, 1.0, 2.0]), 1e-12, "CAREX 1.1");
     assert!((k - m(1, 2, &[1.0, 2.0])).norm() < 1e-12);
 }
 
@@ -199,12 +211,7 @@ fn carex_1_2_published_solution() {
     )
     .unwrap();
     let xref = &q * (1.0 + 2f64.sqrt());
-    for i in 0..2 {
-        for j in 0..2 {
-            let e = (x[(i, j)] - xref[(i, j)]).abs() / xref[(i, j)].abs();
-            assert!(e <= 1e-12, "X[{i},{j}]: rel error {e:.3e}");
-        }
-    }
+    assert_close_entrywise(&x, &xref, 1e-12, "CAREX 1.2");
 }
 
 /// CAREX 2.1 (carex #7): A = [1 0; 0 -2], B = [eps; 0], Q = ones(2), R = 1. As eps -> 0 the
@@ -236,12 +243,7 @@ fn carex_2_1_small_epsilon() {
             ],
         );
         let (x, _, _) = run(d).unwrap();
-        for i in 0..2 {
-            for j in 0..2 {
-                let e = (x[(i, j)] - xref[(i, j)]).abs() / xref[(i, j)].abs();
-                assert!(e <= 1e-10, "CAREX 2.1 eps={d} X[{i},{j}] rel error {e:.3e}");
-            }
-        }
+        assert_close_entrywise(&x, &xref, 1e-10, &format!("CAREX 2.1 eps={d}"));
     }
     let e = run(0.0).unwrap_err();
     assert!(matches!(e, ControlError::NoStabilizingSolution(_)), "{e}");
@@ -262,12 +264,7 @@ fn carex_2_3_huge_epsilon() {
         .unwrap();
         let s = (1.0 + 2.0 * d).sqrt();
         let xref = m(2, 2, &[s / d, 1.0, 1.0, s]);
-        for i in 0..2 {
-            for j in 0..2 {
-                let e = (x[(i, j)] - xref[(i, j)]).abs() / xref[(i, j)].abs();
-                assert!(e <= 1e-10, "CAREX 2.3 eps={d} X[{i},{j}] rel error {e:.3e}");
-            }
-        }
+        assert_close_entrywise(&x, &xref, 1e-10, &format!("CAREX 2.3 eps={d}"));
     }
 }
 
