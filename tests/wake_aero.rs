@@ -7,7 +7,7 @@ mod common;
 use hhc::aero::c81::by_name;
 use hhc::aero::wake::polar::{LinearPolar, TablePolar};
 use hhc::aero::wake::{bemt, verify, Evaluator, FreeWake};
-use hhc::model::rotor::{RotorModel, WakeNumerics, WakeOptions, WakePhysics, WakePolar};
+use hhc::model::rotor::{RotorModel, WakeOptions, WakePolar};
 
 /// A 4-bladed rectangular, untwisted NACA0012 rotor (R = 8 m, c = 0.5 m, Omega R = 216 m/s).
 fn rotor(collective_deg: f64, inflow: &str) -> RotorModel {
@@ -20,18 +20,9 @@ fn rotor(collective_deg: f64, inflow: &str) -> RotorModel {
 
 /// Coarse hover wake: 6 trailers, 15 deg steps, 2 revolutions of free wake, no far wake.
 fn coarse_wake() -> WakeOptions {
-    WakeOptions {
-        physics: WakePhysics {
-            trailers: 6,
-            revs: 2.0,
-            far_wake_revs: 0.0,
-            ..Default::default()
-        },
-        numerics: WakeNumerics {
-            dpsi_deg: 15.0,
-            ..Default::default()
-        },
-    }
+    let mut opts = common::wake_opts(6, 2.0, 15.0);
+    opts.physics.far_wake_revs = 0.0;
+    opts
 }
 
 /// Mean C_T of revolutions `settle+1 ..= settle+avg` of a free wake (f64 evaluator).
@@ -54,14 +45,9 @@ fn table_polar_in_linear_range_matches_linear_polar_by_lift_slope() {
     let lin = wake_ct(
         &m,
         &{
-            let base_opts = coarse_wake();
-            WakeOptions {
-                physics: WakePhysics {
-                    polar: WakePolar::Linear,
-                    ..base_opts.physics
-                },
-                ..base_opts
-            }
+            let mut opts = coarse_wake();
+            opts.physics.polar = WakePolar::Linear;
+            opts
         },
         2.0,
         2.0,
@@ -88,10 +74,24 @@ fn table_polar_in_linear_range_matches_linear_polar_by_lift_slope() {
     assert!(b >= slope_ratio - 0.01 && b <= 1.0, "BEMT {b}");
 }
 
-fn hhc() -> std::process::Command {
-    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_hhc"));
-    c.env("HHC_BACKEND", "cpu");
-    c
+/// `hhc aero rotor --model model --out out` on the CPU backend.
+fn aero_rotor(model: &std::path::Path, out: &std::path::Path) -> std::process::Output {
+    common::hhc_cpu(&[
+        "aero",
+        "rotor",
+        "--model",
+        model.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
+/// `hhc aero rotor` on `model` exits 2 naming `field`.
+fn expect_bad(model: &std::path::Path, out: &std::path::Path, field: &str) {
+    let o = aero_rotor(model, out);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(field), "{field}: {err}");
 }
 
 /// Rotor file of [`rotor`] with the coarse wake, f64 evaluator.
@@ -163,13 +163,7 @@ fn free_wake_rotor_command_vs_peters_he() {
     for (inflow, revs) in [("free-wake", 6), ("peters-he", 40)] {
         let model = rotor_file(dir.path(), inflow, revs, "");
         let out = dir.path().join(format!("out-{inflow}"));
-        let o = hhc()
-            .args(["aero", "rotor", "--model"])
-            .arg(&model)
-            .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap();
+        let o = aero_rotor(&model, &out);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         for f in ["summary.csv", "history.csv", "inflow.csv", "blade1.csv"] {
             assert!(out.join(f).exists(), "{inflow}: {f}");
@@ -207,32 +201,16 @@ fn free_wake_rotor_command_vs_peters_he() {
 #[test]
 fn free_wake_rotor_command_bad_input() {
     let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
     for (extra, field) in [
         ("tip_loss = true", "aero.tip_loss"),
         ("dynamic_stall = true", "aero.dynamic_stall"),
     ] {
         let model = rotor_file(dir.path(), "free-wake", 4, extra);
-        let o = hhc()
-            .args(["aero", "rotor", "--model"])
-            .arg(&model)
-            .arg("--out")
-            .arg(dir.path().join("out"))
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{err}");
-        assert!(err.contains(field), "{err}");
+        expect_bad(&model, &out, field);
     }
     let model = rotor_file(dir.path(), "free-wake", 1, "");
-    let o = hhc()
-        .args(["aero", "rotor", "--model"])
-        .arg(&model)
-        .arg("--out")
-        .arg(dir.path().join("out"))
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("aero.revolutions"));
+    expect_bad(&model, &out, "aero.revolutions");
     let text = std::fs::read_to_string(&model)
         .unwrap()
         .replace(
@@ -241,14 +219,5 @@ fn free_wake_rotor_command_bad_input() {
         )
         .replace("revolutions = 1", "revolutions = 4");
     std::fs::write(&model, text).unwrap();
-    let o = hhc()
-        .args(["aero", "rotor", "--model"])
-        .arg(&model)
-        .arg("--out")
-        .arg(dir.path().join("out"))
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("NOSUCH"), "{err}");
+    expect_bad(&model, &out, "NOSUCH");
 }
