@@ -1,42 +1,19 @@
 //! Generalized-alpha integration of multibody systems: conservation, order of accuracy,
 //! numerical dissipation and constraint satisfaction.
 
+mod common;
+
 use hhc::structure::integrator::Integrator;
-use hhc::structure::{DamperLaw, Force, Joint, JointId, JointKind, RigidBody, System, TimeFn};
+use hhc::structure::{DamperLaw, Force, Joint, JointId, JointKind, RigidBody, System};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
 const G: f64 = 9.81;
 
-/// A point-mass-like pendulum: body node at the pivot (origin), c.g. at (l, 0, 0), revolute
-/// about global y, gravity -z, released from horizontal.
+/// The verification pendulum (`structure::verify::pendulum`): body node at the pivot (origin),
+/// c.g. at (l, 0, 0), revolute about global y, gravity -z (G), released from horizontal.
 fn pendulum(l: f64) -> System {
-    let mut sys = System::new();
-    sys.gravity = Vector3::new(0.0, 0.0, -G);
-    let n = sys.add_node(Vector3::zeros(), Matrix3::identity());
-    sys.add_body(RigidBody {
-        node: n,
-        mass: 1.0,
-        cg: Vector3::new(l, 0.0, 0.0),
-        inertia_cg: Matrix3::identity() * 1e-3,
-    })
-    .unwrap();
-    let axes = Matrix3::from_columns(&[Vector3::z(), Vector3::x(), Vector3::y()]);
-    let j = Joint::new(
-        &sys,
-        JointKind::Revolute {
-            stiffness: 0.0,
-            damping: 0.0,
-            angle: None,
-        },
-        None,
-        n,
-        Vector3::zeros(),
-        axes,
-    )
-    .unwrap();
-    sys.add_joint(j).unwrap();
-    sys
+    hhc::structure::verify::pendulum(l).unwrap()
 }
 
 fn pendulum_energy(sys: &System) -> f64 {
@@ -211,14 +188,7 @@ fn slider_crank_keeps_constraints() {
     let zaxes = Matrix3::from_columns(&[Vector3::x(), Vector3::y(), Vector3::z()]);
     let drive = Joint::new(
         &sys,
-        JointKind::Revolute {
-            stiffness: 0.0,
-            damping: 0.0,
-            angle: Some(TimeFn::Linear {
-                offset: 0.0,
-                rate: omega,
-            }),
-        },
+        common::driven_revolute(omega),
         None,
         crank,
         Vector3::zeros(),

@@ -1,6 +1,8 @@
 //! Loads and reactions: line loads, gravity and centrifugal loads reach the joints as reactions
 //! equal to the applied resultants (the rotor's hub loads are joint reactions).
 
+mod common;
+
 use hhc::structure::statics::{solve_static, StaticOptions};
 use hhc::structure::verify::{cantilever, rotating_beam};
 use hhc::structure::{Force, JointId, Section, TimeFn, V6};
@@ -180,9 +182,8 @@ fn line_load_hook_cantilever_closed_forms() {
 /// below (Omega h)^2 = 6.4e-5 (times Omega L for the velocity).
 #[test]
 fn line_load_hook_angular_velocity_of_spinning_beams() {
-    use hhc::structure::beam::BeamBuilder;
     use hhc::structure::statics::{solve_static, StaticOptions};
-    use hhc::structure::{Joint, JointKind, SectionTable, System};
+    use hhc::structure::{Joint, System};
     use nalgebra::{Matrix3, Rotation3};
     let omega = 8.0;
     let h = 1e-3;
@@ -190,17 +191,9 @@ fn line_load_hook_angular_velocity_of_spinning_beams() {
         let sec = Section::uncoupled(1e6, 1e6, 1e6, 1.0, 1.0, 1.0, 1.0, 1e-3, 1e-3);
         let mut sys = System::new();
         let hub = sys.add_node(Vector3::zeros(), Matrix3::identity());
-        let drive = JointKind::Revolute {
-            stiffness: 0.0,
-            damping: 0.0,
-            angle: Some(TimeFn::Linear {
-                offset: 0.0,
-                rate: omega,
-            }),
-        };
         let j = Joint::new(
             &sys,
-            drive,
+            common::driven_revolute(omega),
             None,
             hub,
             Vector3::zeros(),
@@ -208,17 +201,8 @@ fn line_load_hook_angular_velocity_of_spinning_beams() {
         )
         .unwrap();
         sys.add_joint(j).unwrap();
-        let b = BeamBuilder::straight(
-            Vector3::zeros(),
-            Vector3::z(),
-            Vector3::x(),
-            3,
-            4,
-            SectionTable::uniform(sec),
-            |_| 0.0,
-        )
-        .unwrap()
-        .root_node(hub);
+        let b = common::uniform_beam([Vector3::zeros(), Vector3::z()], Vector3::x(), 3, 4, sec)
+            .root_node(hub);
         sys.add_beam(b).unwrap();
         solve_static(
             &mut sys,
@@ -280,23 +264,13 @@ fn line_load_hook_angular_velocity_of_spinning_beams() {
 ///   error, measured 4.0e-2 at h = 0.01 (600 times the refreshed one; asserted > 10 times).
 #[test]
 fn loads_refreshed_per_iteration_act_as_damping() {
-    use hhc::structure::beam::BeamBuilder;
     use hhc::structure::integrator::Integrator;
-    use hhc::structure::{SectionTable, StructureError, System};
+    use hhc::structure::{StructureError, System};
     let (m, c, v0) = (2.0, 4.0, 1.0);
     let run = |h: f64, refreshed: bool| -> f64 {
         let sec = Section::uncoupled(1e6, 1e6, 1e6, 1e3, 1e3, 1e3, m, 1e-3, 1e-3);
         let mut sys = System::new();
-        let b = BeamBuilder::straight(
-            Vector3::zeros(),
-            Vector3::x(),
-            Vector3::y(),
-            2,
-            3,
-            SectionTable::uniform(sec),
-            |_| 0.0,
-        )
-        .unwrap();
+        let b = common::uniform_beam([Vector3::zeros(), Vector3::x()], Vector3::y(), 2, 3, sec);
         let bi = sys.add_beam(b).unwrap();
         for n in &mut sys.nodes {
             n.v[2] = v0;

@@ -1,5 +1,7 @@
 //! Linearized modal analysis in steady rotation against published and analytic frequencies.
 
+mod common;
+
 use hhc::structure::verify::{
     flap_frequencies, rigid_blade, rotating_beam, WRIGHT_CLAMPED, WRIGHT_HINGED,
 };
@@ -96,22 +98,13 @@ fn rigid_blade_hinge_frequencies() {
 /// discrete model at rest).
 #[test]
 fn structural_damping_gives_stiffness_proportional_modal_damping() {
-    use hhc::structure::{BeamBuilder, Section, SectionTable, System};
+    use hhc::structure::{Section, System};
     use nalgebra::Vector3;
     let mu = 1e-3;
     let sec = Section::uncoupled(1e6, 1e6, 1e6, 1.0, 1.0, 4.0, 1.0, 1e-7, 1e-7);
     let mut sys = System::new();
-    let b = BeamBuilder::straight(
-        Vector3::zeros(),
-        Vector3::x(),
-        Vector3::y(),
-        6,
-        4,
-        SectionTable::uniform(sec),
-        |_| 0.0,
-    )
-    .unwrap()
-    .damping([mu; 6]);
+    let b = common::uniform_beam([Vector3::zeros(), Vector3::x()], Vector3::y(), 6, 4, sec)
+        .damping([mu; 6]);
     let bi = sys.add_beam(b).unwrap();
     sys.clamp_to_ground(sys.beam(bi).nodes[0]).unwrap();
     let lin = hhc::structure::modal::linearize(&sys, None);

@@ -16,15 +16,15 @@
 //! - time integration: undamped energy conserved (rho_inf = 1) and the modal damping ratio
 //!   recovered by the modal analysis (1e-6) and from a free decay (log decrement, 1 %).
 
+mod common;
+
 use hhc::cms::superelement::SuperElement;
 use hhc::cms::{reduce, Csc, EigenOptions, Method};
 use hhc::structure::integrator::Integrator;
 use hhc::structure::modal::{linearize, modes};
 use hhc::structure::statics::{solve_static, StaticOptions};
 use hhc::structure::superelement::strain_energy;
-use hhc::structure::{
-    BeamBuilder, Force, JointId, NodeId, RigidBody, Section, SectionTable, System, TimeFn,
-};
+use hhc::structure::{Force, JointId, NodeId, RigidBody, Section, System, TimeFn};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -37,21 +37,24 @@ const END_TIES: [(NodeId, [f64; 3]); 2] = [
     (NodeId::from_index(1), [L, 0.0, 0.0]),
 ];
 
+/// A system of the beam's end nodes (0 and L on x) carrying the super-element `se`, clamped at
+/// the root; returns it and the tip node.
+fn clamped_on_end_nodes(se: SuperElement) -> (System, NodeId) {
+    let mut sys = System::new();
+    let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
+    let b = sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
+    sys.add_superelement(se).unwrap();
+    clamp(&mut sys, a);
+    (sys, b)
+}
+
 fn section() -> Section {
     Section::uncoupled(1e8, 4e7, 4e7, 1e5, 2e5, 5e5, 10.0, 0.01, 0.02)
 }
 
 fn beam(sys: &mut System, root: Option<NodeId>) -> (Vec<NodeId>, NodeId) {
-    let mut b = BeamBuilder::straight(
-        Vector3::zeros(),
-        Vector3::new(L, 0.0, 0.0),
-        Vector3::y(),
-        4,
-        4,
-        SectionTable::uniform(section()),
-        |_| 0.0,
-    )
-    .unwrap();
+    let ends = [Vector3::zeros(), Vector3::new(L, 0.0, 0.0)];
+    let mut b = common::uniform_beam(ends, Vector3::y(), 4, 4, section());
     if let Some(r) = root {
         b = b.root_node(r);
     }
@@ -182,18 +185,14 @@ fn payload(sys: &mut System, tip: NodeId) {
     })
     .unwrap();
     let p = sys.node(tip).x0;
-    let b = BeamBuilder::straight(
-        p,
-        p + Vector3::new(0.0, 0.0, 1.0),
+    let sec = Section::uncoupled(5e7, 2e7, 2e7, 5e4, 8e4, 8e4, 5.0, 0.005, 0.005);
+    let b = common::uniform_beam(
+        [p, p + Vector3::new(0.0, 0.0, 1.0)],
         Vector3::y(),
         2,
         3,
-        SectionTable::uniform(Section::uncoupled(
-            5e7, 2e7, 2e7, 5e4, 8e4, 8e4, 5.0, 0.005, 0.005,
-        )),
-        |_| 0.0,
+        sec,
     )
-    .unwrap()
     .root_node(tip);
     sys.add_beam(b).unwrap();
 }
@@ -203,11 +202,7 @@ fn body_and_beam_on_superelement_fuselage_match_full_model() {
     let (_, _, root, tip) = full_order();
     let red = cb(&[root, tip], 12);
     let se = SuperElement::from_reduction(&red, &END_TIES, &[]).unwrap();
-    let mut sys = System::new();
-    let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
-    let b = sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
-    sys.add_superelement(se).unwrap();
-    clamp(&mut sys, a);
+    let (mut sys, b) = clamped_on_end_nodes(se);
     payload(&mut sys, b);
     let f = freqs(&sys, 6);
 
@@ -233,11 +228,7 @@ fn tip_force_gives_full_order_static_flexibility() {
     let _ = m;
     let red = cb(&[root, tip], 4);
     let se = SuperElement::from_reduction(&red, &END_TIES, &[]).unwrap();
-    let mut sys = System::new();
-    let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
-    let b = sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
-    sys.add_superelement(se).unwrap();
-    clamp(&mut sys, a);
+    let (mut sys, b) = clamped_on_end_nodes(se);
     let force = Vector3::new(30.0, -20.0, 50.0);
     let moment = Vector3::new(4.0, 3.0, -2.0);
     sys.add_force(Force::PointLoad {
@@ -291,11 +282,7 @@ fn gravity_on_superelement_is_carried_by_the_clamp() {
     let red = cb(&[root, tip], 4);
     let se = SuperElement::from_reduction(&red, &END_TIES, &[]).unwrap();
     assert!(rel(se.rigid_translation_mass(2), 30.0) < 1e-10);
-    let mut sys = System::new();
-    let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
-    sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
-    sys.add_superelement(se).unwrap();
-    clamp(&mut sys, a);
+    let (mut sys, _) = clamped_on_end_nodes(se);
     sys.gravity = Vector3::new(0.0, 0.0, -9.81);
     solve_static(&mut sys, &StaticOptions::default()).unwrap();
     let (fr, mr) = sys.joint_reaction(JointId::from_index(0));
@@ -329,11 +316,7 @@ fn undamped_energy_is_conserved_and_modal_damping_recovered() {
     let red = cb(&[root, tip], 6);
     let se = SuperElement::from_reduction(&red, &END_TIES, &[]).unwrap();
     let f1 = se.interior_frequencies_hz[0];
-    let mut sys = System::new();
-    let a = sys.add_node(Vector3::zeros(), Matrix3::identity());
-    let b = sys.add_node(Vector3::new(L, 0.0, 0.0), Matrix3::identity());
-    sys.add_superelement(se).unwrap();
-    clamp(&mut sys, a);
+    let (mut sys, b) = clamped_on_end_nodes(se);
     sys.node_mut(b).v[2] = 0.01;
     sys.node_mut(b).v[1] = 0.005;
     let mut int = Integrator::new(1.0, 1.0 / (40.0 * f1)).unwrap();

@@ -258,3 +258,28 @@ pub fn random_geometry(
     }
     (s, p)
 }
+
+/// A revolute joint whose angle is prescribed as `rate t` (rad/s, from 0): a rotor drive.
+pub fn driven_revolute(rate: f64) -> hhc::structure::JointKind {
+    hhc::structure::JointKind::Revolute {
+        stiffness: 0.0,
+        damping: 0.0,
+        angle: Some(hhc::structure::TimeFn::Linear { offset: 0.0, rate }),
+    }
+}
+
+/// An untwisted beam of the uniform section `sec` from `ends[0]` to `ends[1]` (section axis 2
+/// toward `y_hint`): `n_elem` elements of order `order`.
+pub fn uniform_beam(
+    ends: [nalgebra::Vector3<f64>; 2],
+    y_hint: nalgebra::Vector3<f64>,
+    n_elem: usize,
+    order: usize,
+    sec: hhc::structure::Section,
+) -> hhc::structure::BeamBuilder {
+    let sections = hhc::structure::SectionTable::uniform(sec);
+    hhc::structure::BeamBuilder::straight(ends[0], ends[1], y_hint, n_elem, order, sections, |_| {
+        0.0
+    })
+    .unwrap()
+}
