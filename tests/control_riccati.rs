@@ -183,33 +183,38 @@ fn assert_close_entrywise(x: &DMatrix<f64>, xref: &DMatrix<f64>, tol: f64, what:
     }
 }
 
+/// (A, B) of the double integrator (the shift of CAREX 1.1 and DAREX 1.5): A = [0 1; 0 0],
+/// B = [0; 1].
+fn double_integrator() -> (DMatrix<f64>, DMatrix<f64>) {
+    (m(2, 2, &[0.0, 1.0, 0.0, 0.0]), m(2, 1, &[0.0, 1.0]))
+}
+
 /// CAREX 1.1 (Kenney, Laub, Wette 1990): X = [2 1; 1 2].
 #[test]
 fn carex_1_1_published_solution() {
-    let (x, _, k) = care(
-        &m(2, 2, &[0.0, 1.0, 0.0, 0.0]),
-        &m(2, 1, &[0.0, 1.0]),
-        &m(2, 2, &[1.0, 0.0, 0.0, 2.0]),
-        &m(1, 1, &[1.0]),
-        None,
-    )
-    .unwrap();
+    let (a, b) = double_integrator();
+    let q = m(2, 2, &[1.0, 0.0, 0.0, 2.0]);
+    let (x, _, k) = care(&a, &b, &q, &m(1, 1, &[1.0]), None).unwrap();
     assert_close_entrywise(&x, &m(2, 2, &[2.0, 1.0, 1.0, 2.0]), 1e-12, "CAREX 1.1");
     assert!((k - m(1, 2, &[1.0, 2.0])).norm() < 1e-12);
+}
+
+/// (A, B, Q, R) of CAREX 1.2 and DAREX 1.1 (Arnold & Laub 1984): A = [4 3; -4.5 -3.5],
+/// B = [1; -1], Q = [9 6; 6 4], R = 1.
+fn arnold_laub() -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    (
+        m(2, 2, &[4.0, 3.0, -4.5, -3.5]),
+        m(2, 1, &[1.0, -1.0]),
+        m(2, 2, &[9.0, 6.0, 6.0, 4.0]),
+        m(1, 1, &[1.0]),
+    )
 }
 
 /// CAREX 1.2 (Arnold & Laub 1984): X = (1 + sqrt 2) [9 6; 6 4].
 #[test]
 fn carex_1_2_published_solution() {
-    let q = m(2, 2, &[9.0, 6.0, 6.0, 4.0]);
-    let (x, _, _) = care(
-        &m(2, 2, &[4.0, 3.0, -4.5, -3.5]),
-        &m(2, 1, &[1.0, -1.0]),
-        &q,
-        &m(1, 1, &[1.0]),
-        None,
-    )
-    .unwrap();
+    let (a, b, q, r) = arnold_laub();
+    let (x, _, _) = care(&a, &b, &q, &r, None).unwrap();
     let xref = &q * (1.0 + 2f64.sqrt());
     assert_close_entrywise(&x, &xref, 1e-12, "CAREX 1.2");
 }
@@ -249,19 +254,23 @@ fn carex_2_1_small_epsilon() {
     assert!(matches!(e, ControlError::NoStabilizingSolution(_)), "{e}");
 }
 
+/// (A, B, Q, R) of CAREX 2.3 and DAREX 2.1: A = [0 eps; 0 0], B = [0; 1], Q = I, R = 1.
+fn scaled_shift(eps: f64) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    (
+        m(2, 2, &[0.0, eps, 0.0, 0.0]),
+        m(2, 1, &[0.0, 1.0]),
+        DMatrix::identity(2, 2),
+        m(1, 1, &[1.0]),
+    )
+}
+
 /// CAREX 2.3 (carex #9): A = [0 eps; 0 0], B = [0; 1], Q = I, R = 1,
 /// X = [s/eps 1; 1 s], s = sqrt(1 + 2 eps); eps = 1e6 (huge).
 #[test]
 fn carex_2_3_huge_epsilon() {
     for d in [1e2f64, 1e6] {
-        let (x, _, _) = care(
-            &m(2, 2, &[0.0, d, 0.0, 0.0]),
-            &m(2, 1, &[0.0, 1.0]),
-            &DMatrix::identity(2, 2),
-            &m(1, 1, &[1.0]),
-            None,
-        )
-        .unwrap();
+        let (a, b, q, r) = scaled_shift(d);
+        let (x, _, _) = care(&a, &b, &q, &r, None).unwrap();
         let s = (1.0 + 2.0 * d).sqrt();
         let xref = m(2, 2, &[s / d, 1.0, 1.0, s]);
         assert_close_entrywise(&x, &xref, 1e-10, &format!("CAREX 2.3 eps={d}"));
@@ -429,49 +438,24 @@ fn unstabilizable_rejected_care_and_dare() {
 #[test]
 fn imaginary_axis_hamiltonian_rejected() {
     let a = m(2, 2, &[0.0, 1.0, -1.0, 0.0]);
-    let e = care(
-        &a,
-        &m(2, 1, &[0.0, 1.0]),
-        &DMatrix::zeros(2, 2),
-        &m(1, 1, &[1.0]),
-        None,
-    )
-    .unwrap_err();
+    let (b, q, r) = (m(2, 1, &[0.0, 1.0]), DMatrix::zeros(2, 2), m(1, 1, &[1.0]));
+    let e = care(&a, &b, &q, &r, None).unwrap_err();
     assert!(matches!(e, ControlError::NoStabilizingSolution(_)), "{e}");
     // Discrete analogue: a rotation (|z| = 1) that Q does not see.
     let (c, s): (f64, f64) = (0.6, 0.8);
-    let e = dare(
-        &m(2, 2, &[c, -s, s, c]),
-        &m(2, 1, &[0.0, 1.0]),
-        &DMatrix::zeros(2, 2),
-        &m(1, 1, &[1.0]),
-        None,
-    )
-    .unwrap_err();
+    let e = dare(&m(2, 2, &[c, -s, s, c]), &b, &q, &r, None).unwrap_err();
     assert!(matches!(e, ControlError::NoStabilizingSolution(_)), "{e}");
 }
 
 /// DAREX 1.1: X = (1 + sqrt 5)/2 [9 6; 6 4]; DAREX 1.5: X = [1 2; 2 2 + sqrt 5].
 #[test]
 fn darex_1_1_and_1_5_published_solutions() {
-    let q = m(2, 2, &[9.0, 6.0, 6.0, 4.0]);
-    let (x, _, _) = dare(
-        &m(2, 2, &[4.0, 3.0, -4.5, -3.5]),
-        &m(2, 1, &[1.0, -1.0]),
-        &q,
-        &m(1, 1, &[1.0]),
-        None,
-    )
-    .unwrap();
+    let (a, b, q, r) = arnold_laub();
+    let (x, _, _) = dare(&a, &b, &q, &r, None).unwrap();
     assert_close(&x, &(&q * ((1.0 + 5f64.sqrt()) / 2.0)), 1e-12, "DAREX 1.1");
-    let (x, _, _) = dare(
-        &m(2, 2, &[0.0, 1.0, 0.0, 0.0]),
-        &m(2, 1, &[0.0, 1.0]),
-        &m(2, 2, &[1.0, 2.0, 2.0, 4.0]),
-        &m(1, 1, &[1.0]),
-        None,
-    )
-    .unwrap();
+    let (a, b) = double_integrator();
+    let q = m(2, 2, &[1.0, 2.0, 2.0, 4.0]);
+    let (x, _, _) = dare(&a, &b, &q, &m(1, 1, &[1.0]), None).unwrap();
     assert_close(
         &x,
         &m(2, 2, &[1.0, 2.0, 2.0, 2.0 + 5f64.sqrt()]),
@@ -520,14 +504,8 @@ fn darex_1_4_singular_r_indefinite_q_cross_term() {
 #[test]
 fn darex_2_1_huge_epsilon() {
     let d: f64 = 1e6;
-    let (x, _, _) = dare(
-        &m(2, 2, &[0.0, d, 0.0, 0.0]),
-        &m(2, 1, &[0.0, 1.0]),
-        &DMatrix::identity(2, 2),
-        &m(1, 1, &[1.0]),
-        None,
-    )
-    .unwrap();
+    let (a, b, q, r) = scaled_shift(d);
+    let (x, _, _) = dare(&a, &b, &q, &r, None).unwrap();
     assert!((x[(0, 0)] - 1.0).abs() <= 1e-8, "X11 = {}", x[(0, 0)]);
     assert!(
         (x[(1, 1)] - (1.0 + d * d)).abs() <= 1e-12 * d * d,
@@ -582,8 +560,7 @@ fn darex_2_4_shift_n100() {
 /// Bad input: non-symmetric Q, wrong shapes, NaN.
 #[test]
 fn bad_input_is_an_input_error() {
-    let a = m(2, 2, &[0.0, 1.0, 0.0, 0.0]);
-    let b = m(2, 1, &[0.0, 1.0]);
+    let (a, b) = double_integrator();
     let r = m(1, 1, &[1.0]);
     let e = care(&a, &b, &m(2, 2, &[1.0, 0.5, 0.0, 1.0]), &r, None).unwrap_err();
     assert!(
@@ -614,8 +591,7 @@ fn bad_input_is_an_input_error() {
 /// textbook gain K = [1, sqrt 3].
 #[test]
 fn lqr_lqe_double_integrator() {
-    let a = m(2, 2, &[0.0, 1.0, 0.0, 0.0]);
-    let b = m(2, 1, &[0.0, 1.0]);
+    let (a, b) = double_integrator();
     let (k, s, e) = lqr(&a, &b, &DMatrix::identity(2, 2), &m(1, 1, &[1.0]), None).unwrap();
     assert!(
         (k[(0, 0)] - 1.0).abs() < 1e-12 && (k[(0, 1)] - 3f64.sqrt()).abs() < 1e-12,
