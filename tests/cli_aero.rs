@@ -184,25 +184,13 @@ fn rotor_toml(extra: &str) -> String {
     )
 }
 
-/// `hhc aero rotor --model model --out out`.
-fn rotor_run(model: &Path, out: &Path) -> std::process::Output {
-    hhc(&[
-        "aero",
-        "rotor",
-        "--model",
-        model.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ])
-}
-
 #[test]
 fn rotor_run_writes_summary_and_inflow() {
     let d = tempfile::tempdir().unwrap();
     let m = d.path().join("m.toml");
     std::fs::write(&m, rotor_toml("")).unwrap();
     let out = d.path().join("out");
-    let o = rotor_run(&m, &out);
+    let o = common::aero_rotor(hhc, &m, &out);
     assert!(o.status.success(), "{}", err(&o));
     for f in [
         "summary.csv",
@@ -262,7 +250,7 @@ fn rotor_bad_model_exits_2_without_output() {
     ] {
         let m = d.path().join("m.toml");
         std::fs::write(&m, text).unwrap();
-        let o = rotor_run(&m, &out);
+        let o = common::aero_rotor(hhc, &m, &out);
         assert_eq!(o.status.code(), Some(2), "{}", err(&o));
         assert!(err(&o).contains(msg), "{}", err(&o));
         assert!(!Path::new(&out).exists());

@@ -74,21 +74,9 @@ fn table_polar_in_linear_range_matches_linear_polar_by_lift_slope() {
     assert!(b >= slope_ratio - 0.01 && b <= 1.0, "BEMT {b}");
 }
 
-/// `hhc aero rotor --model model --out out` on the CPU backend.
-fn aero_rotor(model: &std::path::Path, out: &std::path::Path) -> std::process::Output {
-    common::hhc_cpu(&[
-        "aero",
-        "rotor",
-        "--model",
-        model.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ])
-}
-
 /// `hhc aero rotor` on `model` exits 2 naming `field`.
 fn expect_bad(model: &std::path::Path, out: &std::path::Path, field: &str) {
-    let o = aero_rotor(model, out);
+    let o = common::aero_rotor(common::hhc_cpu, model, out);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains(field), "{field}: {err}");
@@ -163,7 +151,7 @@ fn free_wake_rotor_command_vs_peters_he() {
     for (inflow, revs) in [("free-wake", 6), ("peters-he", 40)] {
         let model = rotor_file(dir.path(), inflow, revs, "");
         let out = dir.path().join(format!("out-{inflow}"));
-        let o = aero_rotor(&model, &out);
+        let o = common::aero_rotor(common::hhc_cpu, &model, &out);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         for f in ["summary.csv", "history.csv", "inflow.csv", "blade1.csv"] {
             assert!(out.join(f).exists(), "{inflow}: {f}");

@@ -283,3 +283,19 @@ pub fn uniform_beam(
     })
     .unwrap()
 }
+
+/// `hhc aero rotor --model model --out out`, run by `run` ([`hhc`] or [`hhc_cpu`]).
+pub fn aero_rotor(
+    run: fn(&[&str]) -> std::process::Output,
+    model: &std::path::Path,
+    out: &std::path::Path,
+) -> std::process::Output {
+    run(&[
+        "aero",
+        "rotor",
+        "--model",
+        model.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
