@@ -60,6 +60,21 @@ fn worst_fit(out: &Path) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// `hhc identify --from-responses src --out out --method method` with `extra` arguments.
+fn identify(src: &Path, out: &Path, method: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "identify",
+        "--from-responses",
+        src.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--method",
+        method,
+    ];
+    args.extend_from_slice(extra);
+    hhc(&args)
+}
+
 #[test]
 fn identifies_a_known_plant_by_era_and_tfest() {
     let tmp = tempfile::tempdir().unwrap();
@@ -67,17 +82,7 @@ fn identifies_a_known_plant_by_era_and_tfest() {
     write_responses(&src);
     for method in ["era", "era-continuous", "tfest"] {
         let out = tmp.path().join(format!("plant_{method}"));
-        let o = hhc(&[
-            "identify",
-            "--from-responses",
-            src.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--method",
-            method,
-            "--order",
-            "4",
-        ]);
+        let o = identify(&src, &out, method, &["--order", "4"]);
         assert!(
             o.status.success(),
             "{method}: {}",
@@ -96,17 +101,7 @@ fn identifies_a_known_plant_by_era_and_tfest() {
 }
 
 fn expect_bad(src: &Path, out: &Path, extra: &[&str], needle: &str) {
-    let mut args = vec![
-        "identify",
-        "--from-responses",
-        src.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--method",
-        "era",
-    ];
-    args.extend_from_slice(extra);
-    let o = hhc(&args);
+    let o = identify(src, out, "era", extra);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{needle}: {err}");
     assert!(err.contains(needle), "expected '{needle}' in: {err}");

@@ -14,6 +14,20 @@ const MODEL: &str = concat!(
     "/sweeps/examples/uh60a_hover.toml"
 );
 
+/// `hhc wake hover` on the UH-60A example with `--revs revs --dpsi-deg dpsi_deg`.
+fn hover_args<'a>(revs: &'a str, dpsi_deg: &'a str) -> [&'a str; 8] {
+    [
+        "wake",
+        "hover",
+        "--model",
+        MODEL,
+        "--revs",
+        revs,
+        "--dpsi-deg",
+        dpsi_deg,
+    ]
+}
+
 /// `hhc wake hover` on the UH-60A example (3 trailers, collective 18 deg) into `out`.
 fn hover_run(revs: &str, dpsi_deg: &str, out: &std::path::Path) -> std::process::Output {
     hover_run_with(revs, dpsi_deg, &[], out)
@@ -27,16 +41,7 @@ fn hover_run_with(
     out: &std::path::Path,
 ) -> std::process::Output {
     hhc()
-        .args([
-            "wake",
-            "hover",
-            "--model",
-            MODEL,
-            "--revs",
-            revs,
-            "--dpsi-deg",
-            dpsi_deg,
-        ])
+        .args(hover_args(revs, dpsi_deg))
         .args(["--trailers", "3", "--collective-deg", "18"])
         .args(extra)
         .arg("--out")
@@ -101,17 +106,8 @@ fn bad_input_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     // Step out of range.
     let o = hhc()
-        .args([
-            "wake",
-            "hover",
-            "--model",
-            MODEL,
-            "--revs",
-            "1",
-            "--dpsi-deg",
-            "0.01",
-            "--out",
-        ])
+        .args(hover_args("1", "0.01"))
+        .arg("--out")
         .arg(dir.path())
         .output()
         .unwrap();
