@@ -103,6 +103,19 @@ fn annulus_bemt(m: &RotorModel, tip_loss: bool) -> (f64, f64) {
     )
 }
 
+/// sweeps/examples/uh60a_hover.toml on 12 elements at `azimuth_step_deg`, 40 revolutions at the
+/// most, periodic to 1e-6.
+fn uh60a_hover_example(azimuth_step_deg: f64) -> RotorModel {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/examples/uh60a_hover.toml");
+    let mut m: RotorModel = hhc::model::read_toml(&path).unwrap();
+    m.aero.elements = 12;
+    m.aero.azimuth_step_deg = azimuth_step_deg;
+    m.aero.revolutions = 40;
+    m.aero.periodic_tolerance = 1e-6;
+    m
+}
+
 fn figure_of_merit(ct: f64, cp: f64) -> f64 {
     ct.powf(1.5) / (2f64.sqrt() * cp)
 }
@@ -126,16 +139,10 @@ fn figure_of_merit(ct: f64, cp: f64) -> f64 {
 /// 0.5 % (0.007006 at 1.25 deg), still inside.
 #[test]
 fn uh60a_hover_peters_he() {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/examples/uh60a_hover.toml");
-    let mut m: RotorModel = hhc::model::read_toml(&path).unwrap();
+    let mut m = uh60a_hover_example(1.25);
     // The example sets 9 deg at the twist zero (r = 0); with -9.65 deg of twist at 0.75 R that is
     // almost zero thrust. 18 deg gives ~8.4 deg at 0.75 R.
     m.control.collective_deg = 18.0;
-    m.aero.elements = 12;
-    m.aero.azimuth_step_deg = 1.25;
-    m.aero.revolutions = 40;
-    m.aero.periodic_tolerance = 1e-6;
     let r = run(&m, &|n| by_name(n)).unwrap();
     let t = r.totals;
     let (ct_tl, cp_tl) = annulus_bemt(&m, true);
@@ -274,15 +281,8 @@ fn bad_rotor_input_is_an_error() {
 /// infinite at zero inflow in hover, which froze the state at zero and gave FM = 4.5.)
 #[test]
 fn uh60a_hover_uniform_inflow_reaches_momentum() {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/examples/uh60a_hover.toml");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut m: RotorModel = hhc::model::parse_toml(&text, "uh60a").unwrap();
+    let mut m = uh60a_hover_example(10.0);
     m.aero.inflow = hhc::model::rotor::InflowModel::Uniform;
-    m.aero.elements = 12;
-    m.aero.azimuth_step_deg = 10.0;
-    m.aero.revolutions = 40;
-    m.aero.periodic_tolerance = 1e-6;
     let r = run(&m, &|n| by_name(n)).unwrap();
     let t = r.totals;
     let polar = TablePolar::from_model(&m, &|n| by_name(n)).unwrap();
