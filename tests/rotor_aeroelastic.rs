@@ -26,20 +26,20 @@ fn coarse() -> RotorModel {
     m
 }
 
-fn settled_hover(dpsi_deg: f64, revs: usize) -> Vec<Revolution> {
-    let m = coarse();
+/// The rotor `m` in hover at `dpsi_deg` steps, from the cold-start servo positions (returned).
+fn hover_rotor(m: &RotorModel, dpsi_deg: f64) -> (AeroelasticRotor, [f64; 3]) {
     let c = Condition::load("hover").unwrap();
-    let u = cold_start_servo(&m, &c).unwrap();
-    let mut r = AeroelasticRotor::new(
-        &m,
-        &flight_of(&m, &c),
-        u,
-        AeroelasticOptions {
-            dpsi_deg,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let u = cold_start_servo(m, &c).unwrap();
+    let opts = AeroelasticOptions {
+        dpsi_deg,
+        ..Default::default()
+    };
+    let r = AeroelasticRotor::new(m, &flight_of(m, &c), u, opts).unwrap();
+    (r, u)
+}
+
+fn settled_hover(dpsi_deg: f64, revs: usize) -> Vec<Revolution> {
+    let (mut r, u) = hover_rotor(&coarse(), dpsi_deg);
     (0..revs)
         .map(|_| r.revolution(&mut |_| u).unwrap())
         .collect()
@@ -133,18 +133,7 @@ fn run_from_cyclic_strokes_ramps_the_cyclic_on() {
 fn lag_mode_without_hinge_damping_decays_at_the_dampers_rate() {
     let mut m = coarse();
     m.hinges.lag_damping_n_m_s_per_rad = 0.0;
-    let c = Condition::load("hover").unwrap();
-    let u = cold_start_servo(&m, &c).unwrap();
-    let mut r = AeroelasticRotor::new(
-        &m,
-        &flight_of(&m, &c),
-        u,
-        AeroelasticOptions {
-            dpsi_deg: 4.0,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let (mut r, u) = hover_rotor(&m, 4.0);
     let n = r.steps_per_rev();
     let mut hist = Vec::new();
     for k in 0..12 * n {
