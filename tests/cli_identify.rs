@@ -9,15 +9,10 @@ use hhc::hhc::identify::StepData;
 use hhc::hhc::plant::Plant;
 use hhc::hhc::{INPUT_NAMES, OUTPUT_NAMES};
 use nalgebra::DMatrix;
-use std::path::Path;
-use std::process::{Command, Output};
+use std::path::{Path, PathBuf};
 
-fn hhc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hhc"))
-        .args(args)
-        .output()
-        .expect("run hhc")
-}
+mod common;
+use common::hhc;
 
 const AMP: f64 = 0.008726646259971648; // 0.5 deg
 
@@ -65,6 +60,21 @@ fn worst_fit(out: &Path) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// `hhc identify --from-responses src --out out --method method` with `extra` arguments.
+fn identify(src: &Path, out: &Path, method: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "identify",
+        "--from-responses",
+        src.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--method",
+        method,
+    ];
+    args.extend_from_slice(extra);
+    hhc(&args)
+}
+
 #[test]
 fn identifies_a_known_plant_by_era_and_tfest() {
     let tmp = tempfile::tempdir().unwrap();
@@ -72,17 +82,7 @@ fn identifies_a_known_plant_by_era_and_tfest() {
     write_responses(&src);
     for method in ["era", "era-continuous", "tfest"] {
         let out = tmp.path().join(format!("plant_{method}"));
-        let o = hhc(&[
-            "identify",
-            "--from-responses",
-            src.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--method",
-            method,
-            "--order",
-            "4",
-        ]);
+        let o = identify(&src, &out, method, &["--order", "4"]);
         assert!(
             o.status.success(),
             "{method}: {}",
@@ -101,21 +101,26 @@ fn identifies_a_known_plant_by_era_and_tfest() {
 }
 
 fn expect_bad(src: &Path, out: &Path, extra: &[&str], needle: &str) {
-    let mut args = vec![
-        "identify",
-        "--from-responses",
-        src.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--method",
-        "era",
-    ];
-    args.extend_from_slice(extra);
-    let o = hhc(&args);
+    let o = identify(src, out, "era", extra);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{needle}: {err}");
     assert!(err.contains(needle), "expected '{needle}' in: {err}");
     assert!(!out.exists(), "{needle}: output left behind");
+}
+
+/// The responses written into `tmp/name` with the file `file` rewritten by `edit`.
+fn edited_responses(
+    tmp: &Path,
+    name: &str,
+    file: &str,
+    edit: impl FnOnce(&str) -> String,
+) -> PathBuf {
+    let src = tmp.join(name);
+    write_responses(&src);
+    let p = src.join(file);
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(&p, edit(&text)).unwrap();
+    src
 }
 
 #[test]
@@ -127,31 +132,21 @@ fn bad_input_exits_2_and_writes_nothing() {
     std::fs::remove_file(src.join("step_th_s_Np1.csv")).unwrap();
     expect_bad(&src, &out, &[], "step_th_s_Np1.csv");
 
-    let src = tmp.path().join("r2");
-    write_responses(&src);
-    let p = src.join("step_th_c_N.csv");
-    let text = std::fs::read_to_string(&p).unwrap();
-    let mut lines: Vec<String> = text.lines().map(String::from).collect();
-    lines[5] = "0.2,NaN,0,0,0,0,0".into();
-    std::fs::write(&p, lines.join("\n")).unwrap();
+    let src = edited_responses(tmp.path(), "r2", "step_th_c_N.csv", |text| {
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        lines[5] = "0.2,NaN,0,0,0,0,0".into();
+        lines.join("\n")
+    });
     expect_bad(&src, &out, &[], "step_th_c_N.csv");
 
-    let src = tmp.path().join("r3");
-    write_responses(&src);
-    let p = src.join("responses.toml");
-    let t = std::fs::read_to_string(&p)
-        .unwrap()
-        .replacen(&format!("{AMP}"), "0.0", 1);
-    std::fs::write(&p, t).unwrap();
+    let src = edited_responses(tmp.path(), "r3", "responses.toml", |t| {
+        t.replacen(&format!("{AMP}"), "0.0", 1)
+    });
     expect_bad(&src, &out, &[], "amplitude");
 
-    let src = tmp.path().join("r4");
-    write_responses(&src);
-    let p = src.join("step_th_s_Nm1.csv");
-    let t = std::fs::read_to_string(&p)
-        .unwrap()
-        .replacen("\n0.1,", "\n0.12,", 1);
-    std::fs::write(&p, t).unwrap();
+    let src = edited_responses(tmp.path(), "r4", "step_th_s_Nm1.csv", |t| {
+        t.replacen("\n0.1,", "\n0.12,", 1)
+    });
     expect_bad(&src, &out, &[], "t_s");
 
     let src = tmp.path().join("r5");

@@ -108,3 +108,194 @@ pub fn hhc(args: &[&str]) -> std::process::Output {
         .output()
         .expect("run hhc")
 }
+
+/// Run the `hhc` binary with `args` on the CPU backend (`HHC_BACKEND=cpu`) and capture its
+/// output.
+pub fn hhc_cpu(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_hhc"))
+        .args(args)
+        .env("HHC_BACKEND", "cpu")
+        .output()
+        .expect("run hhc")
+}
+
+/// The standard error of a finished command, as text.
+pub fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The standard output and then the standard error of a finished command, as one text.
+pub fn all_output(o: &std::process::Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// A path as an owned string (for argument lists).
+pub fn path_string(p: &std::path::Path) -> String {
+    p.to_str().unwrap().to_string()
+}
+
+/// The values of the CSV column `name` (found in the header line), one per data row.
+pub fn csv_column<T: std::str::FromStr>(csv: &str, name: &str) -> Vec<T>
+where
+    T::Err: std::fmt::Debug,
+{
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let k = head
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {head:?}"));
+    lines
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
+/// A plant folder in `dir` of the lagged test plant (`hhc::hhc::lqg::examples::lagged_plant`,
+/// 3 states) sampled every `dt_s` on a 4-bladed rotor turning at `omega_rad_s`; returns `dir`.
+pub fn lagged_plant_folder(dir: &std::path::Path, dt_s: f64, omega_rad_s: f64) -> String {
+    use hhc::hhc::lqg::examples::{lagged_plant, LAGGED_Y0};
+    use hhc::hhc::plant::{Plant, PlantMeta};
+    let p = lagged_plant(dt_s, 3).unwrap();
+    let sys: hhc::control::StateSpace = p.sys.clone();
+    Plant {
+        meta: PlantMeta {
+            dt_s,
+            omega_rad_s,
+            blades: 4,
+            baseline_y: LAGGED_Y0,
+            y_max: p.y_max,
+            u_max_rad: p.u_max_rad,
+            source: "test: lagged plant".into(),
+        },
+        full: sys.clone(),
+        reduced: sys,
+        quasi_static: None,
+    }
+    .write(dir)
+    .unwrap();
+    dir.to_string_lossy().into_owned()
+}
+
+/// Runs `hhc args` (CPU backend) and checks that it exits 2 with `needle` in its message, no
+/// panic, and nothing at `out`.
+pub fn expect_exit_2(args: &[&str], out: &std::path::Path, needle: &str) {
+    let o = hhc_cpu(args);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+    assert!(e.contains(needle), "{args:?}: '{needle}' not in: {e}");
+    assert!(!e.contains("panicked"), "{args:?}: {e}");
+    assert!(!out.exists(), "{args:?} left {}", out.display());
+}
+
+/// Writes the rotor file `text` as `dir/bad{k}.toml`, runs `hhc rotor SUB --model FILE OPTS --out
+/// dir/out{k}` and checks that it exits 2 with `field` in the message and no output folder.
+pub fn expect_bad_rotor_file(
+    dir: &std::path::Path,
+    k: usize,
+    text: &str,
+    sub: &str,
+    opts: &[&str],
+    field: &str,
+) {
+    let file = dir.join(format!("bad{k}.toml"));
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join(format!("out{k}"));
+    let (file_s, out_s) = (file.to_string_lossy(), out.to_string_lossy());
+    let mut args = vec!["rotor", sub, "--model", &file_s];
+    args.extend_from_slice(opts);
+    args.extend(["--out", &out_s]);
+    let o = hhc(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{field}: {err}");
+    assert!(err.contains(field), "{field}: {err}");
+    assert!(!out.exists(), "{field}: output folder left");
+}
+
+/// Seeded random Biot-Savart test geometry: `ns` segments starting in the box [-1, 1]^3, each
+/// about 0.05 m along y and up to 0.2 m along x and z, circulation in [-1, 1], core radius in
+/// [0, 0.05]; `np` points in [-1.2, 1.2]^3.
+pub fn random_geometry(
+    ns: usize,
+    np: usize,
+    seed: u64,
+) -> (
+    hhc::compute::biot_savart::Segments<f64>,
+    hhc::compute::biot_savart::Points<f64>,
+) {
+    use hhc::compute::biot_savart::{Points, Segments};
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut s = Segments::with_capacity(ns);
+    for _ in 0..ns {
+        let a = [
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        ];
+        let b = [
+            a[0] + rng.random_range(-0.2..0.2),
+            a[1] + 0.05,
+            a[2] + rng.random_range(-0.2..0.2),
+        ];
+        s.push(
+            a,
+            b,
+            rng.random_range(-1.0..1.0),
+            rng.random_range(0.0..0.05),
+        );
+    }
+    let mut p = Points::default();
+    for _ in 0..np {
+        p.push([
+            rng.random_range(-1.2..1.2),
+            rng.random_range(-1.2..1.2),
+            rng.random_range(-1.2..1.2),
+        ]);
+    }
+    (s, p)
+}
+
+/// A revolute joint whose angle is prescribed as `rate t` (rad/s, from 0): a rotor drive.
+pub fn driven_revolute(rate: f64) -> hhc::structure::JointKind {
+    hhc::structure::JointKind::Revolute {
+        stiffness: 0.0,
+        damping: 0.0,
+        angle: Some(hhc::structure::TimeFn::Linear { offset: 0.0, rate }),
+    }
+}
+
+/// An untwisted beam of the uniform section `sec` from `ends[0]` to `ends[1]` (section axis 2
+/// toward `y_hint`): `n_elem` elements of order `order`.
+pub fn uniform_beam(
+    ends: [nalgebra::Vector3<f64>; 2],
+    y_hint: nalgebra::Vector3<f64>,
+    n_elem: usize,
+    order: usize,
+    sec: hhc::structure::Section,
+) -> hhc::structure::BeamBuilder {
+    let sections = hhc::structure::SectionTable::uniform(sec);
+    hhc::structure::BeamBuilder::straight(ends[0], ends[1], y_hint, n_elem, order, sections, |_| {
+        0.0
+    })
+    .unwrap()
+}
+
+/// `hhc aero rotor --model model --out out`, run by `run` ([`hhc`] or [`hhc_cpu`]).
+pub fn aero_rotor(
+    run: fn(&[&str]) -> std::process::Output,
+    model: &std::path::Path,
+    out: &std::path::Path,
+) -> std::process::Output {
+    run(&[
+        "aero",
+        "rotor",
+        "--model",
+        model.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
