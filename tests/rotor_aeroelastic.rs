@@ -219,13 +219,14 @@ fn c8513_run(
     settle_revs: usize,
     revs: usize,
 ) -> (RotorModel, hhc::rotor::history::RunHistory) {
-    c8513_run_with(false, dpsi_deg, settle_revs, revs)
+    c8513_run_with(false, 3, dpsi_deg, settle_revs, revs)
 }
 
-/// [`c8513_run`] with ONERA-EDLIN sections when `dynamic_stall` (the embedded model runs the
-/// static tables).
+/// [`c8513_run`] with ONERA-EDLIN sections when `dynamic_stall` (as the embedded model) and
+/// blades of `elements` elements (of order 4; the embedded model has 8, [`c8513_run`] 3).
 fn c8513_run_with(
     dynamic_stall: bool,
+    elements: usize,
     dpsi_deg: f64,
     settle_revs: usize,
     revs: usize,
@@ -233,7 +234,7 @@ fn c8513_run_with(
     use hhc::rotor::history::{run_rotor, RunSpec};
     use hhc::rotor::swashplate::SwashplateKinematics;
     let mut m = RotorModel::load("uh60a").unwrap();
-    m.blade_structure.as_mut().unwrap().elements = 3;
+    m.blade_structure.as_mut().unwrap().elements = elements;
     m.aero.dynamic_stall = dynamic_stall;
     let c = Condition::load("c8513").unwrap();
     let kin = SwashplateKinematics::from_model(&m).unwrap();
@@ -292,50 +293,46 @@ fn forward_flight_nrev_hub_loads_converge_as_the_step_is_halved() {
     }
 }
 
+/// Blade mesh of the symmetry tests: 4 elements of order 4. On the 3-element blade of the other
+/// coarse tests a stationary blade-to-blade difference of 1.42e-6 of the N/rev stays (the same
+/// after 60 revolutions and at 2 deg steps): a spatial discretization error, 7.7e-8 with 4
+/// elements, 1.7e-8 with 6, 2.1e-8 with 8 (the embedded blade), 1.1e-7 with 3 of order 6
+/// (docs/rotor.md, "N-bladed symmetry").
+const SYMMETRY_ELEMENTS: usize = 4;
+
 /// The N-bladed symmetry in its harmonic form (issue #15): identical blades in a periodic state
-/// put only harmonics 0, N, 2N, ... of the rotor speed into the fixed-frame hub loads. The c8513
-/// strokes (theta0 15.5, theta1c 2.1, theta1s -1.2 deg) on the coarse blade with the embedded
-/// aerodynamics (Peters-He, static tables), the cyclic ramped on over a first revolution (as
-/// `rotor::history::run_rotor` does), then 30 revolutions; the last revolution's harmonics
-/// 1 .. 2N+1 of every hub component other than the multiples of N, the drift of the revolution
-/// means removed, are compared with the largest N/rev amplitude of fz, mx, my.
+/// put only harmonics 0, N, 2N, ... of the rotor speed into the fixed-frame hub loads, the rest
+/// below 1e-6 of the N/rev. The c8513 strokes (theta0 15.5, theta1c 2.1, theta1s -1.2 deg) on
+/// the [`SYMMETRY_ELEMENTS`] blade with Peters-He and the static tables, the cyclic ramped on
+/// over a first revolution (as `rotor::history::run_rotor` does), then 30 revolutions; the last
+/// revolution's harmonics 1 .. 2N+1 of every hub component other than the multiples of N, the
+/// drift of the revolution means removed, are compared with the largest N/rev amplitude of fz,
+/// mx, my. Measured: a 1/rev fz of 1.32e-4 N, 9.3e-8 of the N/rev 1419.5 N.
 ///
-/// Measured on the way (after 30 revolutions):
+/// Found and fixed on the way (3-element blade, after 30 revolutions):
 /// - with the universal joint for the scissors: a 2/rev fz of 4.9 N (3.8e-3): the tilted plate
 ///   turned at a rate fluctuating at 2/rev (now a constant-velocity joint);
 /// - at 4 deg steps the blade spacing is 22.5 steps: blades 2 and 4 sample their revolution half
 ///   a step apart from 1 and 3, and a 6/rev fx of 0.034 N (2.6e-5) stays; at 3 deg (30 steps)
-///   it is gone;
-/// - what is left is a 1/rev fz of 1.92e-3 N, **1.47e-6** of the N/rev; the issue asks 1e-6:
-///   not reached. The test holds 1e-5, which both defects above exceed. What is known of the
-///   rest (docs/rotor.md): it is an exactly periodic blade-to-blade difference (blade 3 against
-///   blade 1 at the same azimuth: lag 2.0e-8 rad, flap 7.7e-9 rad, pitch 1.6e-9 rad, pitch-link
-///   force 2.1e-4 N mean), identical to three digits at the Newton tolerance 1e-11, twice as
-///   large with uniform inflow, unchanged without the lag damper or with blade 3 turned 1e-10
-///   rad off, with both swashplates still to 1e-22 m; its 1-3/rev part depends on how the rotor
-///   was started (a start at 12 deg collective changes it by up to 40 % at 50 revolutions while
-///   the 5-9/rev parts agree to a few per cent): a slow or neutral blade-asymmetric component,
-///   not identified (the structure's tangent at the start has no soft direction).
+///   it is gone.
 #[test]
 fn identical_blades_put_only_multiples_of_n_per_rev_into_the_hub_loads() {
     let revs = 30;
-    let (m, run) = c8513_run(3.0, revs - 2, 2);
+    let (m, run) = c8513_run_with(false, SYMMETRY_ELEMENTS, 3.0, revs - 2, 2);
     let (worst, nrev) = largest_non_n_harmonic(&m, &run, revs);
-    assert!(worst < 1e-5 * nrev, "{worst:e} vs {nrev:e}");
+    assert!(worst < 1e-6 * nrev, "{worst:e} vs {nrev:e}");
 }
 
-/// The same symmetry with ONERA-EDLIN sections (`aero.dynamic_stall = true`; the embedded
-/// model runs the static tables): the stall states are per section and per blade, so a blade
-/// that kept a different state would show here. Measured: after 20 revolutions a 1/rev mz of
-/// 2.9e-2 N m (1.8e-5 of the N/rev) is still the start's transient; after 30 the largest is a
-/// 1/rev fz of 2.06e-3 N, 1.23e-6 of the N/rev 1666 N (static tables: 1.92e-3 N of 1305 N), the
-/// same floor as the static tables' (above).
+/// The same symmetry with ONERA-EDLIN sections (`aero.dynamic_stall = true`, as the embedded
+/// model): the stall states are per section and per blade, so a blade that kept a different
+/// state would show here. After 20 revolutions a 1/rev mz of 8e-6 of the N/rev is still the
+/// start's transient; after 30 a 1/rev fz of 1.00e-4 N, 5.7e-8 of the N/rev 1754.5 N.
 #[test]
 fn onera_sections_keep_the_blades_identical() {
     let revs = 30;
-    let (m, run) = c8513_run_with(true, 3.0, revs - 2, 2);
+    let (m, run) = c8513_run_with(true, SYMMETRY_ELEMENTS, 3.0, revs - 2, 2);
     let (worst, nrev) = largest_non_n_harmonic(&m, &run, revs);
-    assert!(worst < 1e-5 * nrev, "{worst:e} vs {nrev:e}");
+    assert!(worst < 1e-6 * nrev, "{worst:e} vs {nrev:e}");
 }
 
 /// The largest hub harmonic 1 .. 2N+1 that is not a multiple of N in the last of two recorded
