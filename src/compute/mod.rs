@@ -11,6 +11,7 @@
 pub mod biot_savart;
 pub mod ga_fitness;
 pub mod gpu;
+pub mod gpu_util;
 
 use std::fmt;
 

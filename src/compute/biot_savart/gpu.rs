@@ -6,9 +6,11 @@
 //! pipeline per core law (a pipeline-overridable constant), cached in the [`GpuContext`].
 
 use super::{CoreModel, Points, Segments, Velocities};
-use crate::compute::gpu::{wait_idle, GpuContext};
+use crate::compute::gpu::GpuContext;
+use crate::compute::gpu_util::{
+    bind_group, buffer_init, compute_pipeline, dispatch, ErrorScopes, Readback,
+};
 use crate::compute::ComputeError;
-use wgpu::util::DeviceExt;
 
 /// Workgroup size of the shader (must match `WG` in the .wgsl).
 pub const WORKGROUP: u32 = 128;
@@ -31,22 +33,17 @@ fn pipeline(
 ) -> Result<std::sync::Arc<wgpu::ComputePipeline>, ComputeError> {
     let key = format!("biot_savart/{core:?}");
     ctx.pipeline(&key, |device| {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("biot_savart.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
-        });
         let constants = [("CORE", core.index() as f64)];
-        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("biot_savart"),
-            layout: None,
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: wgpu::PipelineCompilationOptions {
+        compute_pipeline(
+            device,
+            "biot_savart.wgsl",
+            "biot_savart",
+            SHADER,
+            wgpu::PipelineCompilationOptions {
                 constants: &constants,
                 zero_initialize_workgroup_memory: false,
             },
-            cache: None,
-        })
+        )
     })
 }
 
@@ -93,8 +90,7 @@ pub fn induce_chunked(
     let (seg_chunk, pt_chunk) = (seg_chunk.max(1), pt_chunk.max(1));
     let device = &ctx.device;
     let pipe = pipeline(ctx, core)?;
-    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let scopes = ErrorScopes::push(device);
 
     // Segment chunks: uploaded once, reused for every point chunk.
     let mut seg_bufs = Vec::new();
@@ -106,16 +102,18 @@ pub fn induce_chunked(
             a.extend_from_slice(&[seg.x1[j], seg.y1[j], seg.z1[j], seg.gamma[j]]);
             b.extend_from_slice(&[seg.x2[j], seg.y2[j], seg.z2[j], seg.rc[j]]);
         }
-        let ba = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("seg_a"),
-            contents: bytemuck::cast_slice(&a),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
-        let bb = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("seg_b"),
-            contents: bytemuck::cast_slice(&b),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
+        let ba = buffer_init(
+            device,
+            "seg_a",
+            bytemuck::cast_slice(&a),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let bb = buffer_init(
+            device,
+            "seg_b",
+            bytemuck::cast_slice(&b),
+            wgpu::BufferUsages::STORAGE,
+        );
         seg_bufs.push((ba, bb, (end - start) as u32));
     }
 
@@ -127,24 +125,13 @@ pub fn induce_chunked(
         for i in pstart..pend {
             p.extend_from_slice(&[pts.x[i], pts.y[i], pts.z[i], 0.0]);
         }
-        let pbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("points"),
-            contents: bytemuck::cast_slice(&p),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
-        let bytes = (np * 16) as u64;
-        let out = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("out_v"),
-            size: bytes,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let staging = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("staging"),
-            size: bytes,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let pbuf = buffer_init(
+            device,
+            "points",
+            bytemuck::cast_slice(&p),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let out = Readback::new(device, "out_v", "staging", (np * 16) as u64);
         let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("biot_savart"),
         });
@@ -156,78 +143,35 @@ pub fn induce_chunked(
                 accumulate: (k > 0) as u32,
                 pad: 0,
             };
-            let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("params"),
-                contents: bytemuck::bytes_of(&params),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-            let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("biot_savart"),
-                layout: &layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: ubuf.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: ba.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: bb.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: pbuf.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 4,
-                        resource: out.as_entire_binding(),
-                    },
-                ],
-            });
-            {
-                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("biot_savart"),
-                    timestamp_writes: None,
-                });
-                pass.set_pipeline(&pipe);
-                pass.set_bind_group(0, &bg, &[]);
-                pass.dispatch_workgroups((np as u32).div_ceil(WORKGROUP), 1, 1);
-            }
+            let ubuf = buffer_init(
+                device,
+                "params",
+                bytemuck::bytes_of(&params),
+                wgpu::BufferUsages::UNIFORM,
+            );
+            let bg = bind_group(
+                device,
+                "biot_savart",
+                &layout,
+                &[&ubuf, ba, bb, &pbuf, &out.out],
+            );
+            dispatch(
+                &mut enc,
+                "biot_savart",
+                &pipe,
+                &bg,
+                (np as u32).div_ceil(WORKGROUP),
+            );
             keep.push((ubuf, bg));
         }
-        enc.copy_buffer_to_buffer(&out, 0, &staging, 0, bytes);
-        ctx.queue.submit([enc.finish()]);
-        let (tx, rx) = std::sync::mpsc::channel();
-        staging.map_async(wgpu::MapMode::Read, .., move |r| {
-            let _ = tx.send(r);
-        });
-        wait_idle(ctx)?;
-        match rx.recv() {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => return Err(ComputeError::Gpu(format!("read-back failed: {e}"))),
-            Err(_) => return Err(ComputeError::Gpu("read-back never completed".into())),
-        }
-        {
-            let view = staging
-                .get_mapped_range(..)
-                .map_err(|e| ComputeError::Gpu(format!("mapping the result: {e}")))?;
-            let vals: &[f32] = bytemuck::cast_slice(&view);
+        out.submit_and_read(ctx, enc, |vals| {
             for (k, i) in (pstart..pend).enumerate() {
                 vel.u[i] = vals[4 * k];
                 vel.v[i] = vals[4 * k + 1];
                 vel.w[i] = vals[4 * k + 2];
             }
-        }
-        staging.unmap();
+        })?;
     }
-    if let Some(e) = pollster::block_on(oom.pop()) {
-        return Err(ComputeError::Gpu(format!("out of memory: {e}")));
-    }
-    if let Some(e) = pollster::block_on(validation.pop()) {
-        return Err(ComputeError::Gpu(format!("validation: {e}")));
-    }
+    scopes.pop()?;
     Ok(vel)
 }

@@ -2,9 +2,11 @@
 //! candidates (workgroups of [`WORKGROUP`]), one read-back.
 
 use super::{Eval, FitnessParams, PlantData, GENES, NU, NY};
-use crate::compute::gpu::{wait_idle, GpuContext};
+use crate::compute::gpu::GpuContext;
+use crate::compute::gpu_util::{
+    bind_group, buffer_init, compute_pipeline, dispatch, ErrorScopes, Readback,
+};
 use crate::compute::ComputeError;
-use wgpu::util::DeviceExt;
 
 /// Workgroup size of the shader (must match `WG` in the .wgsl).
 pub const WORKGROUP: u32 = 64;
@@ -70,21 +72,15 @@ pub fn evaluate(
     debug_assert_eq!(NY, 6);
     let device = &ctx.device;
     let pipe = ctx.pipeline("ga_fitness", |device| {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("ga_fitness.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
-        });
-        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("ga_fitness"),
-            layout: None,
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            cache: None,
-        })
+        compute_pipeline(
+            device,
+            "ga_fitness.wgsl",
+            "ga_fitness",
+            SHADER,
+            wgpu::PipelineCompilationOptions::default(),
+        )
     })?;
-    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let scopes = ErrorScopes::push(device);
     let params = Params {
         n: plant.n as u32,
         steps: prm.steps,
@@ -98,86 +94,37 @@ pub fn evaluate(
         fail_fitness: prm.fail_fitness as f32,
     };
     let gw: Vec<f32> = genes.iter().flatten().map(|&g| g as f32).collect();
-    let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("ga_params"),
-        contents: bytemuck::bytes_of(&params),
-        usage: wgpu::BufferUsages::UNIFORM,
-    });
-    let pbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("ga_plant"),
-        contents: bytemuck::cast_slice(&plant_words(plant)),
-        usage: wgpu::BufferUsages::STORAGE,
-    });
-    let gbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("ga_genes"),
-        contents: bytemuck::cast_slice(&gw),
-        usage: wgpu::BufferUsages::STORAGE,
-    });
-    let bytes = (nc * 16) as u64;
-    let out = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("ga_out"),
-        size: bytes,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        mapped_at_creation: false,
-    });
-    let staging = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("ga_staging"),
-        size: bytes,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
+    let ubuf = buffer_init(
+        device,
+        "ga_params",
+        bytemuck::bytes_of(&params),
+        wgpu::BufferUsages::UNIFORM,
+    );
+    let pbuf = buffer_init(
+        device,
+        "ga_plant",
+        bytemuck::cast_slice(&plant_words(plant)),
+        wgpu::BufferUsages::STORAGE,
+    );
+    let gbuf = buffer_init(
+        device,
+        "ga_genes",
+        bytemuck::cast_slice(&gw),
+        wgpu::BufferUsages::STORAGE,
+    );
+    let out = Readback::new(device, "ga_out", "ga_staging", (nc * 16) as u64);
     let layout = pipe.get_bind_group_layout(0);
-    let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("ga_fitness"),
-        layout: &layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: ubuf.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: pbuf.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 2,
-                resource: gbuf.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 3,
-                resource: out.as_entire_binding(),
-            },
-        ],
-    });
+    let bg = bind_group(
+        device,
+        "ga_fitness",
+        &layout,
+        &[&ubuf, &pbuf, &gbuf, &out.out],
+    );
     let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
         label: Some("ga_fitness"),
     });
-    {
-        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("ga_fitness"),
-            timestamp_writes: None,
-        });
-        pass.set_pipeline(&pipe);
-        pass.set_bind_group(0, &bg, &[]);
-        pass.dispatch_workgroups(groups, 1, 1);
-    }
-    enc.copy_buffer_to_buffer(&out, 0, &staging, 0, bytes);
-    ctx.queue.submit([enc.finish()]);
-    let (tx, rx) = std::sync::mpsc::channel();
-    staging.map_async(wgpu::MapMode::Read, .., move |r| {
-        let _ = tx.send(r);
-    });
-    wait_idle(ctx)?;
-    match rx.recv() {
-        Ok(Ok(())) => {}
-        Ok(Err(e)) => return Err(ComputeError::Gpu(format!("read-back failed: {e}"))),
-        Err(_) => return Err(ComputeError::Gpu("read-back never completed".into())),
-    }
-    let evals = {
-        let view = staging
-            .get_mapped_range(..)
-            .map_err(|e| ComputeError::Gpu(format!("mapping the result: {e}")))?;
-        let vals: &[f32] = bytemuck::cast_slice(&view);
+    dispatch(&mut enc, "ga_fitness", &pipe, &bg, groups);
+    let evals = out.submit_and_read(ctx, enc, |vals| {
         (0..nc)
             .map(|i| {
                 let ok = vals[4 * i + 3] > 0.5;
@@ -197,13 +144,7 @@ pub fn evaluate(
                 }
             })
             .collect()
-    };
-    staging.unmap();
-    if let Some(e) = pollster::block_on(oom.pop()) {
-        return Err(ComputeError::Gpu(format!("out of memory: {e}")));
-    }
-    if let Some(e) = pollster::block_on(validation.pop()) {
-        return Err(ComputeError::Gpu(format!("validation: {e}")));
-    }
+    })?;
+    scopes.pop()?;
     Ok(evals)
 }
