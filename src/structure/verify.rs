@@ -22,7 +22,7 @@ use super::beam::{BeamBuilder, Section, SectionTable};
 use super::forces::{Force, TimeFn};
 use super::joints::{Joint, JointKind};
 use super::statics::{solve_static, StaticOptions};
-use super::{BeamId, StructureError, System};
+use super::{BeamId, NodeId, StructureError, System};
 use crate::verify::{Case, Check};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
@@ -85,19 +85,12 @@ pub fn rollup(
     );
     let (mut sys, b) = cantilever(l, n_elem, order, sec)?;
     let tip = sys.beam(b).tip();
-    sys.add_force(Force::PointLoad {
-        node: tip,
-        force: Vector3::zeros(),
-        moment: Vector3::new(0.0, -m, 0.0),
-        follower: false,
-        scale: TimeFn::Constant(1.0),
-    })?;
-    solve_static(
+    load_statically(
         &mut sys,
-        &StaticOptions {
-            load_steps: steps,
-            ..Default::default()
-        },
+        tip,
+        Vector3::zeros(),
+        Vector3::new(0.0, -m, 0.0),
+        steps,
     )?;
     let x = sys.node(tip).x;
     Ok((x.x, x.z))
@@ -169,19 +162,12 @@ pub fn bathe_bolourchi_load(
     let bi = sys.add_beam(b)?;
     sys.clamp_to_ground(sys.beam(bi).nodes[0])?;
     let tip = sys.beam(bi).tip();
-    sys.add_force(Force::PointLoad {
-        node: tip,
-        force: Vector3::new(0.0, 0.0, p),
-        moment: Vector3::zeros(),
-        follower: false,
-        scale: TimeFn::Constant(1.0),
-    })?;
-    solve_static(
+    load_statically(
         &mut sys,
-        &StaticOptions {
-            load_steps: steps,
-            ..Default::default()
-        },
+        tip,
+        Vector3::new(0.0, 0.0, p),
+        Vector3::zeros(),
+        steps,
     )?;
     let d = sys.node(tip).displacement();
     Ok(Vector3::new(d.y, d.z, d.x))
@@ -240,27 +226,9 @@ pub fn rotating_beam(
     if hinged {
         let root = sys.beam(bi).nodes[0];
         let axes = Matrix3::from_columns(&[Vector3::z(), Vector3::x(), Vector3::y()]);
-        sys.add_joint(Joint::new(
-            &sys,
-            JointKind::Revolute {
-                stiffness: 0.0,
-                damping: 0.0,
-                angle: None,
-            },
-            Some(hub),
-            root,
-            Vector3::zeros(),
-            axes,
-        )?)?;
+        add_hinge(&mut sys, Some(hub), root, Vector3::zeros(), axes)?;
     }
-    let spin = Some(Vector3::new(0.0, 0.0, omega));
-    solve_static(
-        &mut sys,
-        &StaticOptions {
-            spin,
-            ..Default::default()
-        },
-    )?;
+    solve_in_spin(&mut sys, omega)?;
     Ok(sys)
 }
 
@@ -334,14 +302,8 @@ pub fn rigid_blade(e: f64, omega: f64) -> Result<(f64, f64), StructureError> {
         hinge,
         axes,
     )?)?;
+    solve_in_spin(&mut sys, omega)?;
     let spin = Vector3::new(0.0, 0.0, omega);
-    solve_static(
-        &mut sys,
-        &StaticOptions {
-            spin: Some(spin),
-            ..Default::default()
-        },
-    )?;
     let lin = super::modal::linearize(&sys, Some(spin));
     let rev = omega / (2.0 * PI);
     let modes = super::modal::modes(&sys, &lin, 4, Some(rev))?;
@@ -383,18 +345,7 @@ pub fn pendulum(l: f64) -> Result<System, StructureError> {
         inertia_cg: Matrix3::identity() * 1e-3,
     })?;
     let axes = Matrix3::from_columns(&[Vector3::z(), Vector3::x(), Vector3::y()]);
-    sys.add_joint(Joint::new(
-        &sys,
-        JointKind::Revolute {
-            stiffness: 0.0,
-            damping: 0.0,
-            angle: None,
-        },
-        None,
-        n,
-        Vector3::zeros(),
-        axes,
-    )?)?;
+    add_hinge(&mut sys, None, n, Vector3::zeros(), axes)?;
     Ok(sys)
 }
 
@@ -463,18 +414,7 @@ pub fn demo_rotor(
         let root = sys.beam(bi).nodes[0];
         // flap hinge: axis 3 along the tangential direction
         let axes = Matrix3::from_columns(&[Vector3::z(), dir, tan]);
-        sys.add_joint(Joint::new(
-            &sys,
-            JointKind::Revolute {
-                stiffness: 0.0,
-                damping: 0.0,
-                angle: None,
-            },
-            Some(hub),
-            root,
-            dir * e,
-            axes,
-        )?)?;
+        add_hinge(&mut sys, Some(hub), root, dir * e, axes)?;
     }
     sys.set_rigid_velocity(Vector3::zeros(), Vector3::new(0.0, 0.0, omega));
     Ok(sys)
@@ -482,7 +422,7 @@ pub fn demo_rotor(
 
 /// The rotor drive of the verification models: a revolute joint to ground at the origin about z
 /// whose angle is prescribed as `omega t` (rad/s).
-fn drive_hub(sys: &mut System, hub: super::NodeId, omega: f64) -> Result<(), StructureError> {
+fn drive_hub(sys: &mut System, hub: NodeId, omega: f64) -> Result<(), StructureError> {
     let drive = JointKind::Revolute {
         stiffness: 0.0,
         damping: 0.0,
@@ -492,6 +432,63 @@ fn drive_hub(sys: &mut System, hub: super::NodeId, omega: f64) -> Result<(), Str
         }),
     };
     let joint = Joint::new(sys, drive, None, hub, Vector3::zeros(), Matrix3::identity())?;
+    sys.add_joint(joint)?;
+    Ok(())
+}
+
+/// A constant dead load (`force_n`, `moment_nm`) at `node`, solved statically in `steps` load
+/// increments.
+fn load_statically(
+    sys: &mut System,
+    node: NodeId,
+    force_n: Vector3<f64>,
+    moment_nm: Vector3<f64>,
+    steps: usize,
+) -> Result<(), StructureError> {
+    sys.add_force(Force::PointLoad {
+        node,
+        force: force_n,
+        moment: moment_nm,
+        follower: false,
+        scale: TimeFn::Constant(1.0),
+    })?;
+    solve_static(
+        sys,
+        &StaticOptions {
+            load_steps: steps,
+            ..Default::default()
+        },
+    )?;
+    Ok(())
+}
+
+/// The static equilibrium of `sys` spinning about z at `omega` rad/s.
+fn solve_in_spin(sys: &mut System, omega: f64) -> Result<(), StructureError> {
+    solve_static(
+        sys,
+        &StaticOptions {
+            spin: Some(Vector3::new(0.0, 0.0, omega)),
+            ..Default::default()
+        },
+    )?;
+    Ok(())
+}
+
+/// A free revolute joint (no stiffness, damping or prescribed angle) from `parent` (the ground
+/// when `None`) to `child` at `at`, its axis 3 the third column of `axes`.
+fn add_hinge(
+    sys: &mut System,
+    parent: Option<NodeId>,
+    child: NodeId,
+    at: Vector3<f64>,
+    axes: Matrix3<f64>,
+) -> Result<(), StructureError> {
+    let hinge = JointKind::Revolute {
+        stiffness: 0.0,
+        damping: 0.0,
+        angle: None,
+    };
+    let joint = Joint::new(sys, hinge, parent, child, at, axes)?;
     sys.add_joint(joint)?;
     Ok(())
 }
