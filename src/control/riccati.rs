@@ -125,6 +125,86 @@ fn rel_res(res: &DMatrix<f64>, x: &DMatrix<f64>) -> f64 {
 /// the computed `X` to be trusted).
 const ACCEPT_RES: f64 = 1e-8;
 
+/// `R^-1 B'`, `R^-1 S'` and the problem without cross term: `F = A - B R^-1 S'`,
+/// `G = B R^-1 B'`, `Qs = Q - S R^-1 S'`.
+struct Reduced {
+    rinv_bt: DMatrix<f64>,
+    rinv_st: DMatrix<f64>,
+    f: DMatrix<f64>,
+    g: DMatrix<f64>,
+    qs: DMatrix<f64>,
+}
+
+fn reduce(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    s: &DMatrix<f64>,
+) -> Result<Reduced, ControlError> {
+    let rinv_bt = r_solve(r, &b.transpose())?;
+    let rinv_st = r_solve(r, &s.transpose())?;
+    let f = a - b * &rinv_st;
+    let g = sym(&(b * &rinv_bt));
+    let qs = sym(&(q - s * &rinv_st));
+    Ok(Reduced {
+        rinv_bt,
+        rinv_st,
+        f,
+        g,
+        qs,
+    })
+}
+
+/// Newton refinement of the Riccati solution `x` (residual `res`): at most `max_steps` steps
+/// `x + d`, `d = step(x, res)` (`None` ends it), each kept only while it lowers the relative
+/// residual; it stops at rounding level (`4 eps n`) or, unless `persist`, once a step gains less
+/// than a factor 1.5. `residual(x)` is `None` where it cannot be evaluated (that ends it too).
+/// Returns the refined `x` and its relative residual.
+fn newton(
+    mut x: DMatrix<f64>,
+    mut res: DMatrix<f64>,
+    max_steps: usize,
+    persist: bool,
+    mut step: impl FnMut(&DMatrix<f64>, &DMatrix<f64>) -> Result<Option<DMatrix<f64>>, ControlError>,
+    residual: impl Fn(&DMatrix<f64>) -> Option<DMatrix<f64>>,
+) -> Result<(DMatrix<f64>, f64), ControlError> {
+    let n = x.nrows();
+    let mut rn = rel_res(&res, &x);
+    for _ in 0..max_steps {
+        if rn <= 4.0 * f64::EPSILON * (n as f64) {
+            break;
+        }
+        let Some(d) = step(&x, &res)? else {
+            break;
+        };
+        let xn = sym(&(&x + d));
+        let Some(resn) = residual(&xn) else {
+            break;
+        };
+        let rnn = rel_res(&resn, &xn);
+        if !(rnn < rn) {
+            break;
+        }
+        let gain = rn / rnn;
+        x = xn;
+        res = resn;
+        rn = rnn;
+        if gain < 1.5 && !persist {
+            break;
+        }
+    }
+    Ok((x, rn))
+}
+
+/// The error for a solution whose relative residual `rr` exceeds [`ACCEPT_RES`].
+fn ill_conditioned(rr: f64) -> ControlError {
+    ControlError::NoStabilizingSolution(format!(
+        "residual ||res||_F / max(1, ||X||_F) = {rr:.3e} > {ACCEPT_RES:.0e}: the problem is \
+         too ill-conditioned for a trustworthy solution"
+    ))
+}
+
 /// Continuous algebraic Riccati equation (MATLAB `[X, L, G] = care(A, B, Q, R, S)`).
 ///
 /// Returns `(X, closed-loop eigenvalues of A - B K, K = R^-1 (B'X + S'))`.
@@ -149,11 +229,13 @@ pub fn care(
     if n == 0 {
         return Ok((DMatrix::zeros(0, 0), Vec::new(), DMatrix::zeros(m, 0)));
     }
-    let rinv_bt = r_solve(r, &b.transpose())?;
-    let rinv_st = r_solve(r, &p.s.transpose())?;
-    let f = a - b * &rinv_st;
-    let g = sym(&(b * &rinv_bt));
-    let qs = sym(&(q - &p.s * &rinv_st));
+    let Reduced {
+        rinv_bt,
+        rinv_st,
+        f,
+        g,
+        qs,
+    } = reduce(a, b, q, r, &p.s)?;
     let (gn, qn) = (g.norm(), qs.norm());
     let rho = if gn > 0.0 && qn > 0.0 {
         (qn / gn).sqrt()
@@ -199,7 +281,7 @@ pub fn care(
     let xs = rtop
         .solve_upper_triangular(&qtb.rows(0, n).clone_owned())
         .ok_or_else(|| ControlError::NoStabilizingSolution("singular subspace basis".into()))?;
-    let mut x = sym(&(xs * rho));
+    let x = sym(&(xs * rho));
     if !x.iter().all(|v| v.is_finite()) {
         return Err(ControlError::NoStabilizingSolution(
             "the Riccati solution is not finite".into(),
@@ -209,31 +291,15 @@ pub fn care(
     let res_of = |x: &DMatrix<f64>| -> DMatrix<f64> {
         sym(&(f.transpose() * x + x * &f - x * &g * x + &qs))
     };
-    let mut res = res_of(&x);
-    let mut rn = rel_res(&res, &x);
-    for _ in 0..8 {
-        if rn <= 4.0 * f64::EPSILON * (n as f64) {
-            break;
-        }
-        let ac = &f - &g * &x;
-        let d = match lyapunov::lyap(&ac.transpose(), &res) {
-            Ok(d) => d,
-            Err(_) => break,
-        };
-        let xn = sym(&(&x + d));
-        let resn = res_of(&xn);
-        let rnn = rel_res(&resn, &xn);
-        if !(rnn < rn) {
-            break;
-        }
-        let gain = rn / rnn;
-        x = xn;
-        res = resn;
-        rn = rnn;
-        if gain < 1.5 {
-            break;
-        }
-    }
+    let res = res_of(&x);
+    let (x, _) = newton(
+        x,
+        res,
+        8,
+        false,
+        |x, res| Ok(lyapunov::lyap(&(&f - &g * x).transpose(), res).ok()),
+        |xn| Some(res_of(xn)),
+    )?;
     let k = &rinv_bt * &x + &rinv_st;
     let acl = a - b * &k;
     let eig = eigenvalues(&acl)?;
@@ -254,10 +320,7 @@ pub fn care(
         * (2.0 * a.norm() * x.norm() + xb.norm_squared() * rinv_norm + q.norm())
         / x.norm().max(1.0);
     if !(rr <= ACCEPT_RES.max(1e3 * floor)) {
-        return Err(ControlError::NoStabilizingSolution(format!(
-            "residual ||res||_F / max(1, ||X||_F) = {rr:.3e} > {ACCEPT_RES:.0e}: the problem is \
-             too ill-conditioned for a trustworthy solution"
-        )));
+        return Err(ill_conditioned(rr));
     }
     Ok((x, eig, k))
 }
@@ -336,12 +399,8 @@ pub fn dare(
     } else {
         r.clone()
     };
-    let rinv_bt = r_solve(&r0, &b.transpose())?;
-    let rinv_st = r_solve(&r0, &p.s.transpose())?;
-    let f = a - b * &rinv_st;
-    let g = sym(&(b * &rinv_bt));
-    let qs = sym(&(q - &p.s * &rinv_st));
-    let mut x = sda(&f, &g, &qs)?;
+    let Reduced { f, g, qs, .. } = reduce(a, b, q, &r0, &p.s)?;
+    let x = sda(&f, &g, &qs)?;
     // Hewer's Newton iteration on the exact equation.
     let gain_of = |x: &DMatrix<f64>| -> Result<DMatrix<f64>, ControlError> {
         let rr = r + b.transpose() * x * b;
@@ -359,36 +418,23 @@ pub fn dare(
             .solve(&t)
             .ok_or_else(|| ControlError::SingularR("dare: R + B'XB is singular".into()))
     };
-    let mut res = sym(&riccati_residual(a, b, q, r, Some(&p.s), &x, true)?);
-    let mut rn = rel_res(&res, &x);
+    let res = sym(&riccati_residual(a, b, q, r, Some(&p.s), &x, true)?);
     let max_newton = if singular_r { 40 } else { 8 };
-    for _ in 0..max_newton {
-        if rn <= 4.0 * f64::EPSILON * (n as f64) {
-            break;
-        }
-        let k = gain_of(&x)?;
-        let ac = a - b * &k;
-        let d = match lyapunov::dlyap(&ac.transpose(), &res) {
-            Ok(d) => d,
-            Err(_) => break,
-        };
-        let xn = sym(&(&x + d));
-        let resn = match riccati_residual(a, b, q, r, Some(&p.s), &xn, true) {
-            Ok(rs) => sym(&rs),
-            Err(_) => break,
-        };
-        let rnn = rel_res(&resn, &xn);
-        if !(rnn < rn) {
-            break;
-        }
-        let gain = rn / rnn;
-        x = xn;
-        res = resn;
-        rn = rnn;
-        if gain < 1.5 && !singular_r {
-            break;
-        }
-    }
+    let (x, rn) = newton(
+        x,
+        res,
+        max_newton,
+        singular_r,
+        |x, res| {
+            let ac = a - b * &gain_of(x)?;
+            Ok(lyapunov::dlyap(&ac.transpose(), res).ok())
+        },
+        |xn| {
+            riccati_residual(a, b, q, r, Some(&p.s), xn, true)
+                .ok()
+                .map(|rs| sym(&rs))
+        },
+    )?;
     let k = gain_of(&x)?;
     let acl = a - b * &k;
     let eig = eigenvalues(&acl)?;
@@ -401,10 +447,7 @@ pub fn dare(
         )));
     }
     if !(rn <= ACCEPT_RES) {
-        return Err(ControlError::NoStabilizingSolution(format!(
-            "residual ||res||_F / max(1, ||X||_F) = {rn:.3e} > {ACCEPT_RES:.0e}: the problem is \
-             too ill-conditioned for a trustworthy solution"
-        )));
+        return Err(ill_conditioned(rn));
     }
     Ok((x, eig, k))
 }
