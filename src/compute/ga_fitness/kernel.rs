@@ -75,6 +75,14 @@ fn gemm_into<T: Num>(
     }
 }
 
+/// A new vector of `len` zeros written by `fill` (the allocating forms of the `_into` kernels).
+#[inline(always)]
+fn filled<T: Num>(len: usize, fill: impl FnOnce(&mut [T])) -> Vec<T> {
+    let mut out = vec![T::ZERO; len];
+    fill(&mut out);
+    out
+}
+
 /// `out = a (r x k) * b (k x c)`; each entry sums over `l` in increasing order, as the shader
 /// does.
 #[inline(always)]
@@ -85,9 +93,7 @@ fn matmul_into<T: Num>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize, c: u
 /// `a (r x k) * b (k x c)` ([`matmul_into`]).
 #[inline(always)]
 fn matmul<T: Num>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
-    let mut out = vec![T::ZERO; r * c];
-    matmul_into(&mut out, a, b, r, k, c);
-    out
+    filled(r * c, |out| matmul_into(out, a, b, r, k, c))
 }
 
 /// `out = a' (a is k x r) * b (k x c)`, summed over `l` in increasing order.
@@ -99,9 +105,7 @@ fn matmul_tn_into<T: Num>(out: &mut [T], a: &[T], b: &[T], k: usize, r: usize, c
 /// `a' (a is k x r) * b (k x c)` ([`matmul_tn_into`]).
 #[inline(always)]
 fn matmul_tn<T: Num>(a: &[T], b: &[T], k: usize, r: usize, c: usize) -> Vec<T> {
-    let mut out = vec![T::ZERO; r * c];
-    matmul_tn_into(&mut out, a, b, k, r, c);
-    out
+    filled(r * c, |out| matmul_tn_into(out, a, b, k, r, c))
 }
 
 /// `t` = transpose of an r x c matrix.
@@ -117,9 +121,7 @@ fn transpose_into<T: Num>(t: &mut [T], a: &[T], r: usize, c: usize) {
 /// Transpose of an r x c matrix.
 #[inline(always)]
 fn transpose<T: Num>(a: &[T], r: usize, c: usize) -> Vec<T> {
-    let mut t = vec![T::ZERO; r * c];
-    transpose_into(&mut t, a, r, c);
-    t
+    filled(r * c, |t| transpose_into(t, a, r, c))
 }
 
 /// Swap `v[a]` and `v[b]` in the lanes of `m`.
