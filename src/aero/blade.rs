@@ -92,6 +92,26 @@ pub struct SectionParams {
 }
 
 impl SectionParams {
+    /// The section of rotor `model` at `r_over_r`: chord and reference point from its planform,
+    /// the coefficient model of the airfoil there (`models` as [`section_models`] built them
+    /// from `airfoils`), and the rotor's atmosphere.
+    pub fn of_rotor(
+        model: &RotorModel,
+        airfoils: &SpanAirfoils,
+        models: &[SectionModel],
+        r_over_r: f64,
+    ) -> Self {
+        let (chord_m, _, x_ref_over_c, _) = model.section_at(r_over_r);
+        SectionParams {
+            chord_m,
+            x_ref_over_c,
+            model: models[airfoils.index_at(r_over_r)].clone(),
+            density_kg_m3: model.atmosphere.density_kg_m3,
+            speed_of_sound_m_s: model.atmosphere.speed_of_sound_m_s,
+            min_unsteady_speed_m_s: 0.1 * model.tip_speed_m_s(),
+        }
+    }
+
     /// The static table behind the section model.
     pub fn table(&self) -> &AirfoilTable {
         match &self.model {

@@ -138,21 +138,15 @@ impl RotorSim {
         for k in 0..n {
             let (e0, e1) = (edge(k), edge(k + 1));
             let r = 0.5 * (e0 + e1);
-            let (chord, twist, xr, _) = model.section_at(r / rr);
+            let (_, twist, _, _) = model.section_at(r / rr);
+            let section = SectionParams::of_rotor(model, &airfoils, &models, r / rr);
             elements.push(Element {
                 r_m: r,
                 dr_m: e1 - e0,
-                chord_m: chord,
+                chord_m: section.chord_m,
                 twist_rad: twist,
-                x_ref_over_c: xr,
-                section: SectionParams {
-                    chord_m: chord,
-                    x_ref_over_c: xr,
-                    model: models[airfoils.index_at(r / rr)].clone(),
-                    density_kg_m3: model.atmosphere.density_kg_m3,
-                    speed_of_sound_m_s: model.atmosphere.speed_of_sound_m_s,
-                    min_unsteady_speed_m_s: 0.1 * model.tip_speed_m_s(),
-                },
+                x_ref_over_c: section.x_ref_over_c,
+                section,
                 shapes: Vec::new(),
             });
         }

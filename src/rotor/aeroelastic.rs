@@ -290,19 +290,11 @@ impl AeroelasticRotor {
                     continue;
                 }
                 let r = b.root_radius_m + lp.s_m;
-                let (chord, _, xr, _) = m.section_at(r / rr);
                 v.push(Station {
                     point: i,
                     r_over_r: r / rr,
                     weight_m: lp.weight_m,
-                    params: Arc::new(SectionParams {
-                        chord_m: chord,
-                        x_ref_over_c: xr,
-                        model: models[airfoils.index_at(r / rr)].clone(),
-                        density_kg_m3: m.atmosphere.density_kg_m3,
-                        speed_of_sound_m_s: m.atmosphere.speed_of_sound_m_s,
-                        min_unsteady_speed_m_s: 0.1 * m.tip_speed_m_s(),
-                    }),
+                    params: Arc::new(SectionParams::of_rotor(m, &airfoils, &models, r / rr)),
                     state: SectionState::default(),
                     shapes: finite
                         .as_ref()
