@@ -22,10 +22,22 @@ use crate::hhc::identify::fit::OUTPUT_UNITS;
 use crate::hhc::{INPUT_NAMES, OUTPUT_NAMES};
 use crate::io::write_atomic;
 use crate::report::svg::{self, Panel, Series};
+use std::io::Write;
 use std::path::Path;
 
 /// Servo-stroke harmonic names, [`crate::hhc::conversion::HhcConversion`] order.
 pub const SERVO_HARMONICS: [&str; 6] = ["F_c", "F_s", "L_c", "L_s", "A_c", "A_s"];
+
+/// Per component (fz, mx, my) of run `r`: its name, the baseline and controlled N/rev amplitudes
+/// (N, N m) and the reduction (%).
+fn component_rows(r: &ControlRun) -> impl Iterator<Item = (&'static str, f64, f64, f64)> {
+    let (b, c, red) = (
+        amplitudes(&r.baseline_y),
+        amplitudes(&r.controlled_y),
+        r.reduction_pct(),
+    );
+    (0..3).map(move |i| (COMPONENT_NAMES[i], b[i], c[i], red[i]))
+}
 
 /// The summary table as text (one line per controller and component).
 pub fn summary_table(runs: &[ControlRun]) -> String {
@@ -34,19 +46,14 @@ pub fn summary_table(runs: &[ControlRun]) -> String {
         "controller", "comp", "baseline_4p", "controlled_4p", "reduction%", "max_hhc_deg", "revs"
     );
     for r in runs {
-        let (b, c, red) = (
-            amplitudes(&r.baseline_y),
-            amplitudes(&r.controlled_y),
-            r.reduction_pct(),
-        );
-        for i in 0..3 {
+        for (comp, b, c, red) in component_rows(r) {
             s += &format!(
                 "{:<12} {:<4} {:>14.4e} {:>14.4e} {:>10.2} {:>12.4} {:>6}\n",
                 r.controller,
-                COMPONENT_NAMES[i],
-                b[i],
-                c[i],
-                red[i],
+                comp,
+                b,
+                c,
+                red,
                 r.max_hhc_rad.to_degrees(),
                 format!("{}{}", r.revs, if r.steady { "" } else { "*" })
             );
@@ -58,39 +65,50 @@ pub fn summary_table(runs: &[ControlRun]) -> String {
     s
 }
 
+/// `dir/name`, atomically: the line `header`, then what `rows` writes for each run.
+fn write_per_run(
+    dir: &Path,
+    name: &str,
+    header: &str,
+    runs: &[ControlRun],
+    mut rows: impl FnMut(&mut dyn Write, &ControlRun) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    write_atomic(dir.join(name), |w| {
+        writeln!(w, "{header}")?;
+        for r in runs {
+            rows(w, r)?;
+        }
+        Ok(())
+    })
+}
+
 /// Write `hhc_summary.csv`, `hhc_inputs.csv`, `hhc_history.csv`, `hhc_hub_loads.csv` and the
 /// plots into `dir` (created if missing).
 pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
-    write_atomic(dir.join("hhc_summary.csv"), |w| {
-        writeln!(
-            w,
-            "controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg"
-        )?;
-        for r in runs {
-            let (b, c, red) = (
-                amplitudes(&r.baseline_y),
-                amplitudes(&r.controlled_y),
-                r.reduction_pct(),
-            );
-            for i in 0..3 {
+    write_per_run(
+        dir,
+        "hhc_summary.csv",
+        "controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg",
+        runs,
+        |w, r| {
+            for (comp, b, c, red) in component_rows(r) {
                 writeln!(
                     w,
-                    "{},{},{:e},{:e},{},{}",
+                    "{},{comp},{b:e},{c:e},{red},{}",
                     r.controller,
-                    COMPONENT_NAMES[i],
-                    b[i],
-                    c[i],
-                    red[i],
                     r.max_hhc_rad.to_degrees()
                 )?;
             }
-        }
-        Ok(())
-    })?;
-    write_atomic(dir.join("hhc_inputs.csv"), |w| {
-        writeln!(w, "controller,input,u_deg,servo_harmonic,stroke_m")?;
-        for r in runs {
+            Ok(())
+        },
+    )?;
+    write_per_run(
+        dir,
+        "hhc_inputs.csv",
+        "controller,input,u_deg,servo_harmonic,stroke_m",
+        runs,
+        |w, r| {
             for j in 0..6 {
                 writeln!(
                     w,
@@ -102,46 +120,43 @@ pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
                     r.servo_harmonics_m[j]
                 )?;
             }
-        }
+            Ok(())
+        },
+    )?;
+    write_per_run(dir, "hhc_runs.csv", "controller,revs,steady", runs, |w, r| {
+        writeln!(w, "{},{},{}", r.controller, r.revs, r.steady)?;
         Ok(())
     })?;
-    write_atomic(dir.join("hhc_runs.csv"), |w| {
-        writeln!(w, "controller,revs,steady")?;
-        for r in runs {
-            writeln!(w, "{},{},{}", r.controller, r.revs, r.steady)?;
-        }
-        Ok(())
-    })?;
-    write_atomic(dir.join("hhc_history.csv"), |w| {
-        let mut head = String::from("controller,t_s");
-        for (o, u) in OUTPUT_NAMES.iter().zip(OUTPUT_UNITS) {
-            head += &format!(",{o}_{u}");
-        }
-        for i in INPUT_NAMES {
-            head += &format!(",{i}_deg");
-        }
-        head += ",servo_f_m,servo_l_m,servo_a_m";
-        writeln!(w, "{head}")?;
-        for r in runs {
-            for s in &r.samples {
-                let mut line = format!("{},{}", r.controller, s.t_s);
-                for v in s.y {
-                    line += &format!(",{v:e}");
-                }
-                for v in s.u_rad {
-                    line += &format!(",{}", v.to_degrees());
-                }
-                for v in s.strokes_m {
-                    line += &format!(",{v:e}");
-                }
-                writeln!(w, "{line}")?;
+    let mut head = String::from("controller,t_s");
+    for (o, u) in OUTPUT_NAMES.iter().zip(OUTPUT_UNITS) {
+        head += &format!(",{o}_{u}");
+    }
+    for i in INPUT_NAMES {
+        head += &format!(",{i}_deg");
+    }
+    head += ",servo_f_m,servo_l_m,servo_a_m";
+    write_per_run(dir, "hhc_history.csv", &head, runs, |w, r| {
+        for s in &r.samples {
+            let mut line = format!("{},{}", r.controller, s.t_s);
+            for v in s.y {
+                line += &format!(",{v:e}");
             }
+            for v in s.u_rad {
+                line += &format!(",{}", v.to_degrees());
+            }
+            for v in s.strokes_m {
+                line += &format!(",{v:e}");
+            }
+            writeln!(w, "{line}")?;
         }
         Ok(())
     })?;
-    write_atomic(dir.join("hhc_hub_loads.csv"), |w| {
-        writeln!(w, "controller,case,psi_deg,fz_n,mx_nm,my_nm")?;
-        for r in runs {
+    write_per_run(
+        dir,
+        "hhc_hub_loads.csv",
+        "controller,case,psi_deg,fz_n,mx_nm,my_nm",
+        runs,
+        |w, r| {
             for (case, rev) in [("baseline", &r.baseline_rev), ("controlled", &r.last_rev)] {
                 for (psi, h) in rev.iter() {
                     writeln!(
@@ -151,9 +166,9 @@ pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
                     )?;
                 }
             }
-        }
-        Ok(())
-    })?;
+            Ok(())
+        },
+    )?;
     write_plots(dir, runs)
 }
 
