@@ -65,6 +65,21 @@ enum Symmetry {
     Skew,
 }
 
+impl Symmetry {
+    /// Push entry `(i, j) = v` (0-based) and, off the diagonal, the mirrored entry this symmetry
+    /// implies.
+    fn push(self, triplets: &mut Vec<(usize, usize, f64)>, i: usize, j: usize, v: f64) {
+        triplets.push((i, j, v));
+        if i != j {
+            match self {
+                Symmetry::General => {}
+                Symmetry::Symmetric => triplets.push((j, i, v)),
+                Symmetry::Skew => triplets.push((j, i, -v)),
+            }
+        }
+    }
+}
+
 /// Read a Matrix Market file. Errors are [`InputError`]s naming the file and the line.
 pub fn read_mtx(path: &Path) -> Result<MtxMatrix, InputError> {
     let label = path.display().to_string();
@@ -220,15 +235,7 @@ pub fn read_mtx_from<R: BufRead>(reader: R, label: &str) -> Result<MtxMatrix, In
                 return Err(err(line, format!("index ({i}, {j}) outside the {nrows} x {ncols} matrix (indices are 1-based)")));
             }
             let v = if pattern { 1.0 } else { parse_val(line, w[2])? };
-            let (i, j) = (i - 1, j - 1);
-            triplets.push((i, j, v));
-            if i != j {
-                match sym {
-                    Symmetry::General => {}
-                    Symmetry::Symmetric => triplets.push((j, i, v)),
-                    Symmetry::Skew => triplets.push((j, i, -v)),
-                }
-            }
+            sym.push(&mut triplets, i - 1, j - 1, v);
             count += 1;
         }
         if count != nnz {
@@ -268,14 +275,7 @@ pub fn read_mtx_from<R: BufRead>(reader: R, label: &str) -> Result<MtxMatrix, In
                 }
                 let v = parse_val(line, w)?;
                 let (i, j) = positions[k];
-                triplets.push((i, j, v));
-                if i != j {
-                    match sym {
-                        Symmetry::General => {}
-                        Symmetry::Symmetric => triplets.push((j, i, v)),
-                        Symmetry::Skew => triplets.push((j, i, -v)),
-                    }
-                }
+                sym.push(&mut triplets, i, j, v);
                 k += 1;
             }
         }
