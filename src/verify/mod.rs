@@ -48,14 +48,7 @@ impl Check {
         } else {
             1.0
         };
-        Self {
-            quantity: quantity.into(),
-            reference,
-            computed,
-            scale,
-            tolerance,
-            kind: CheckKind::Compare,
-        }
+        Self::with_scale(quantity, reference, computed, scale, tolerance)
     }
 
     /// A check whose error is normalised by `scale` (e.g. a length) rather than the reference.
