@@ -13,6 +13,7 @@ use super::rotor::FreeWake;
 use super::WakeError;
 use crate::compute::biot_savart::Points;
 use crate::io::write_atomic;
+use std::io::Write;
 use std::path::Path;
 
 /// Filament polylines: (blade, filament, points, circulation, core radius).
@@ -45,6 +46,17 @@ fn lines(w: &FreeWake) -> Vec<Line> {
     out
 }
 
+/// One ASCII `<DataArray {attrs} format="ascii">` element, its values written by `values`.
+fn data_array(
+    o: &mut dyn Write,
+    attrs: &str,
+    values: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    writeln!(o, r#"<DataArray {attrs} format="ascii">"#)?;
+    values(o)?;
+    writeln!(o, "</DataArray>")
+}
+
 /// Write the wake geometry as VTK XML PolyData.
 pub fn write_vtp(w: &FreeWake, path: &Path) -> anyhow::Result<()> {
     let ls = lines(w);
@@ -63,70 +75,58 @@ pub fn write_vtp(w: &FreeWake, path: &Path) -> anyhow::Result<()> {
         )?;
         writeln!(o, r#"<PointData Scalars="circulation">"#)?;
         for (name, idx) in [("circulation", 3), ("core_radius", 4)] {
-            writeln!(
-                o,
-                r#"<DataArray type="Float64" Name="{name}" format="ascii">"#
-            )?;
-            for l in &ls {
-                let v = if idx == 3 { &l.3 } else { &l.4 };
-                for x in v {
-                    write!(o, "{x:.9e} ")?;
+            data_array(o, &format!(r#"type="Float64" Name="{name}""#), |o| {
+                for l in &ls {
+                    let v = if idx == 3 { &l.3 } else { &l.4 };
+                    for x in v {
+                        write!(o, "{x:.9e} ")?;
+                    }
+                    writeln!(o)?;
                 }
-                writeln!(o)?;
-            }
-            writeln!(o, "</DataArray>")?;
+                Ok(())
+            })?;
         }
         writeln!(o, "</PointData>")?;
         writeln!(o, "<CellData>")?;
         for (name, which) in [("blade", 0), ("filament", 1)] {
-            writeln!(
-                o,
-                r#"<DataArray type="Int32" Name="{name}" format="ascii">"#
-            )?;
-            for l in &ls {
-                write!(o, "{} ", if which == 0 { l.0 + 1 } else { l.1 })?;
-            }
-            writeln!(o)?;
-            writeln!(o, "</DataArray>")?;
+            data_array(o, &format!(r#"type="Int32" Name="{name}""#), |o| {
+                for l in &ls {
+                    write!(o, "{} ", if which == 0 { l.0 + 1 } else { l.1 })?;
+                }
+                writeln!(o)
+            })?;
         }
         writeln!(o, "</CellData>")?;
         writeln!(o, "<Points>")?;
-        writeln!(
-            o,
-            r#"<DataArray type="Float64" NumberOfComponents="3" format="ascii">"#
-        )?;
-        for l in &ls {
-            for p in &l.2 {
-                writeln!(o, "{:.9e} {:.9e} {:.9e}", p[0], p[1], p[2])?;
+        data_array(o, r#"type="Float64" NumberOfComponents="3""#, |o| {
+            for l in &ls {
+                for p in &l.2 {
+                    writeln!(o, "{:.9e} {:.9e} {:.9e}", p[0], p[1], p[2])?;
+                }
             }
-        }
-        writeln!(o, "</DataArray>")?;
+            Ok(())
+        })?;
         writeln!(o, "</Points>")?;
         writeln!(o, "<Lines>")?;
-        writeln!(
-            o,
-            r#"<DataArray type="Int64" Name="connectivity" format="ascii">"#
-        )?;
-        let mut k = 0usize;
-        for l in &ls {
-            for _ in &l.2 {
-                write!(o, "{k} ")?;
-                k += 1;
+        data_array(o, r#"type="Int64" Name="connectivity""#, |o| {
+            let mut k = 0usize;
+            for l in &ls {
+                for _ in &l.2 {
+                    write!(o, "{k} ")?;
+                    k += 1;
+                }
+                writeln!(o)?;
             }
-            writeln!(o)?;
-        }
-        writeln!(o, "</DataArray>")?;
-        writeln!(
-            o,
-            r#"<DataArray type="Int64" Name="offsets" format="ascii">"#
-        )?;
-        let mut off = 0usize;
-        for l in &ls {
-            off += l.2.len();
-            write!(o, "{off} ")?;
-        }
-        writeln!(o)?;
-        writeln!(o, "</DataArray>")?;
+            Ok(())
+        })?;
+        data_array(o, r#"type="Int64" Name="offsets""#, |o| {
+            let mut off = 0usize;
+            for l in &ls {
+                off += l.2.len();
+                write!(o, "{off} ")?;
+            }
+            writeln!(o)
+        })?;
         writeln!(o, "</Lines>")?;
         writeln!(o, "</Piece>")?;
         writeln!(o, "</PolyData>")?;
