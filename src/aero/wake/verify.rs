@@ -259,26 +259,17 @@ fn landgrebe_case(dpsi: f64, eval: Evaluator, symmetric: bool) -> anyhow::Result
     let ct = h.ct;
     let sigma = m.solidity();
     let tw = landgrebe::linear_twist_deg(&m);
+    let tip_check = |name: &str, age: f64, reference: f64, computed: f64| {
+        Check::with_scale(format!("{name}_age{age}"), reference, computed, 1.0, 0.02)
+    };
     let mut v = Vec::new();
-    for (q, age) in ages.iter().enumerate() {
+    for (q, &age) in ages.iter().enumerate() {
         let refr = landgrebe::r_over_r(ct, age.to_radians());
-        v.push(Check::with_scale(
-            format!("r_over_r_age{age}"),
-            refr,
-            h.tip[q].0,
-            1.0,
-            0.02,
-        ));
+        v.push(tip_check("r_over_r", age, refr, h.tip[q].0));
     }
-    for (q, age) in ages.iter().enumerate() {
+    for (q, &age) in ages.iter().enumerate() {
         let refz = landgrebe::z_over_r(ct, sigma, tw, m.blades, age.to_radians());
-        v.push(Check::with_scale(
-            format!("z_over_r_age{age}"),
-            refz,
-            h.tip[q].1,
-            1.0,
-            0.02,
-        ));
+        v.push(tip_check("z_over_r", age, refz, h.tip[q].1));
     }
     v.push(Check::info("ct", ct));
     v.push(Check::info("sigma", sigma));
