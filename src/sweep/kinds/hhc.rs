@@ -14,7 +14,9 @@
 //! time histories and plots. Results: per controller the N/rev reductions of fz, mx, my (%) and
 //! the largest HHC amplitude (deg), the revolutions the run took, and the wall time.
 
-use super::rotor_input::{condition, rotor_model};
+use super::rotor_input::{
+    condition, default_condition, default_dpsi, default_max_trim_revs, rotor_model,
+};
 use crate::error::InputError;
 use crate::hhc::ga::tune::gene_bounds;
 use crate::hhc::nonlinear::study::{study, write_study, StudyOptions};
@@ -32,7 +34,7 @@ struct Settings {
     condition: String,
     #[serde(default = "default_dpsi")]
     dpsi_deg: f64,
-    #[serde(default = "default_trim_revs")]
+    #[serde(default = "default_max_trim_revs")]
     max_trim_revs: usize,
     #[serde(default = "default_amplitude")]
     amplitude_deg: f64,
@@ -54,15 +56,6 @@ struct Settings {
     beta_min_log10: f64,
 }
 
-fn default_condition() -> String {
-    "c8513".into()
-}
-fn default_dpsi() -> f64 {
-    2.0
-}
-fn default_trim_revs() -> usize {
-    40
-}
 fn default_amplitude() -> f64 {
     0.5
 }

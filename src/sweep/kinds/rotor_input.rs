@@ -1,13 +1,28 @@
-//! What the rotor kinds (`rotor-fan`, `trim`, `rotor-run`) read from a case: the elastic rotor
-//! (docs/rotor.md; the embedded `uh60a` or a file, with the sweep's overrides) and a flight
+//! What the rotor kinds (`rotor-fan`, `trim`, `rotor-run`, `hhc`) read from a case: the elastic
+//! rotor (docs/rotor.md; the embedded `uh60a` or a file, with the sweep's overrides) and a flight
 //! condition named in the settings (`hover`, `c8513`, or a file relative to the sweep's model
-//! folder).
+//! folder); and the defaults of the settings they share.
 
 use crate::error::InputError;
 use crate::model::condition::Condition;
 use crate::model::rotor::RotorModel;
 use crate::sweep::CaseInput;
 use std::path::{Path, PathBuf};
+
+/// Default of the rotor kinds' `condition` setting.
+pub fn default_condition() -> String {
+    "c8513".into()
+}
+
+/// Default of the rotor kinds' `dpsi_deg` setting (azimuth step, deg).
+pub fn default_dpsi() -> f64 {
+    2.0
+}
+
+/// Default of the revolutions a rotor kind's trim may take (`max_revs`, `max_trim_revs`).
+pub fn default_max_trim_revs() -> usize {
+    40
+}
 
 /// The case's rotor model, validated, with its structural parts.
 pub fn rotor_model(case: &CaseInput) -> Result<RotorModel, InputError> {

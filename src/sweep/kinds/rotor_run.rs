@@ -13,7 +13,7 @@
 //! loads and the N/rev amplitudes of fz, mx, my over the last revolution, whether the run
 //! started from a trim (1) or a cold start (0), and the wall time.
 
-use super::rotor_input::{condition, rotor_model};
+use super::rotor_input::{condition, default_condition, default_dpsi, rotor_model};
 use crate::error::InputError;
 use crate::model::condition::Condition;
 use crate::model::rotor::RotorModel;
@@ -41,12 +41,6 @@ struct Settings {
     servo_cmd: Option<String>,
 }
 
-fn default_condition() -> String {
-    "c8513".into()
-}
-fn default_dpsi() -> f64 {
-    2.0
-}
 fn default_revs() -> usize {
     4
 }

@@ -12,7 +12,10 @@
 //! revolutions taken, the N/rev hub-load amplitudes of the revolution after trim and the wall
 //! time.
 
-use super::rotor_input::{condition, condition_spec, rotor_model, write_model};
+use super::rotor_input::{
+    condition, condition_spec, default_condition, default_dpsi, default_max_trim_revs, rotor_model,
+    write_model,
+};
 use crate::error::InputError;
 use crate::model::condition::Condition;
 use crate::model::rotor::RotorModel;
@@ -33,19 +36,10 @@ struct Settings {
     condition: String,
     #[serde(default = "default_dpsi")]
     dpsi_deg: f64,
-    #[serde(default = "default_max_revs")]
+    #[serde(default = "default_max_trim_revs")]
     max_revs: usize,
 }
 
-fn default_condition() -> String {
-    "c8513".into()
-}
-fn default_dpsi() -> f64 {
-    2.0
-}
-fn default_max_revs() -> usize {
-    40
-}
 
 struct Prepared {
     model: RotorModel,
