@@ -40,18 +40,8 @@ pub struct ControlArgs {
     /// Plant folder written by `hhc identify` (default: the one design.toml names).
     #[arg(long)]
     pub plant: Option<PathBuf>,
-    /// Rotor: the embedded `uh60a` or a rotor file.
-    #[arg(long, default_value = "uh60a")]
-    pub model: String,
-    /// Flight condition: `hover`, `c8513` or a condition file.
-    #[arg(long, default_value = "c8513")]
-    pub condition: String,
-    /// Pitch-link stiffness K_pl (lbf/ft), replacing the model's.
-    #[arg(long)]
-    pub kpl_lb_per_ft: Option<f64>,
-    /// Azimuth step (deg); must divide 360.
-    #[arg(long, default_value_t = 2.0)]
-    pub dpsi_deg: f64,
+    #[command(flatten)]
+    pub rotor: super::rotor::TrimmedRotorArgs,
     /// Revolutions allowed for the trim.
     #[arg(long, default_value_t = 40)]
     pub max_trim_revs: usize,
@@ -96,12 +86,7 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
             a.out.display()
         )));
     }
-    if !(a.dpsi_deg > 0.0 && a.dpsi_deg <= 10.0 && (360.0 / a.dpsi_deg).fract().abs() < 1e-9) {
-        return Err(bad_input(format!(
-            "--dpsi-deg {}: must be in (0, 10] and divide 360",
-            a.dpsi_deg
-        )));
-    }
+    super::rotor::check_dpsi(a.rotor.dpsi_deg)?;
     if !(a.relax > 0.0 && a.relax < 2.0) {
         return Err(bad_input(format!("--relax {}: must be in (0, 2)", a.relax)));
     }
@@ -151,8 +136,8 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
         )));
     }
     let problem = LqgProblem::from_plant(&plant, dmeta.sample_time_s)?;
-    let m = super::rotor::load_model(&a.model, a.kpl_lb_per_ft)?;
-    let cond = Condition::load(&a.condition)?;
+    let m = super::rotor::load_model(&a.rotor.model, a.rotor.kpl_lb_per_ft)?;
+    let cond = Condition::load(&a.rotor.condition)?;
     let omega = m.omega_rad_s;
     if (plant.meta.omega_rad_s - omega).abs() > 1e-6 * omega || plant.meta.blades != m.blades {
         return Err(bad_input(format!(
@@ -161,7 +146,7 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
             plant_dir.join("plant.toml").display(),
             plant.meta.omega_rad_s,
             plant.meta.blades,
-            a.model,
+            a.rotor.model,
             m.blades
         )));
     }
@@ -195,16 +180,8 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
         )?);
     }
     let t0 = std::time::Instant::now();
-    let tr = trimmed_rotor(&m, &cond, a.dpsi_deg, a.max_trim_revs, &mut |r| {
-        eprintln!(
-            "trim rev {:>3}  T {:>9.1} N  mx {:>9.1}  my {:>9.1} N m  [{:.0} s]",
-            r.rev,
-            r.y[0],
-            r.y[1],
-            r.y[2],
-            t0.elapsed().as_secs_f64()
-        )
-    })?;
+    let mut progress = super::rotor::print_trim_progress(t0);
+    let tr = trimmed_rotor(&m, &cond, a.rotor.dpsi_deg, a.max_trim_revs, &mut progress)?;
     let mut runs = Vec::new();
     for c in controllers {
         let name = c.name();

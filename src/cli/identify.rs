@@ -264,12 +264,7 @@ fn run_rotor(a: &IdentifyArgs, method: &Method) -> anyhow::Result<i32> {
     if revs < 2 {
         return Err(bad_input(format!("--revs {revs}: must be >= 2")));
     }
-    if !(a.dpsi_deg > 0.0 && a.dpsi_deg <= 10.0 && (360.0 / a.dpsi_deg).fract().abs() < 1e-9) {
-        return Err(bad_input(format!(
-            "--dpsi-deg {}: must be in (0, 10] and divide 360",
-            a.dpsi_deg
-        )));
-    }
+    super::rotor::check_dpsi(a.dpsi_deg)?;
     if a.out.exists() && !a.out.is_dir() {
         return Err(bad_input(format!(
             "--out {}: exists and is not a directory",
@@ -286,16 +281,8 @@ fn run_rotor(a: &IdentifyArgs, method: &Method) -> anyhow::Result<i32> {
         ..ExperimentOptions::default()
     };
     let t0 = std::time::Instant::now();
-    let tr = trimmed_rotor(&m, &cond, a.dpsi_deg, a.max_trim_revs, &mut |r| {
-        eprintln!(
-            "trim rev {:>3}  T {:>9.1} N  mx {:>9.1}  my {:>9.1} N m  [{:.0} s]",
-            r.rev,
-            r.y[0],
-            r.y[1],
-            r.y[2],
-            t0.elapsed().as_secs_f64()
-        )
-    })?;
+    let mut progress = super::rotor::print_trim_progress(t0);
+    let tr = trimmed_rotor(&m, &cond, a.dpsi_deg, a.max_trim_revs, &mut progress)?;
     let exp = run_experiment(&tr.rotor, tr.trim_m, &tr.conv, &opts, &mut |i| {
         let what = if i == 0 {
             "baseline"

@@ -5,8 +5,11 @@
 use anyhow::Context;
 use hhc::error::bad_input;
 use hhc::model::rotor::RotorModel;
+use hhc::rotor::aeroelastic::AeroelasticOptions;
+use hhc::rotor::trim::TrimRecord;
 use hhc::rotor::RotorError;
 use std::path::PathBuf;
+use std::time::Instant;
 
 #[derive(clap::Subcommand, Debug)]
 pub enum RotorCommand {
@@ -37,6 +40,23 @@ pub struct FanArgs {
     pub out: PathBuf,
 }
 
+/// The rotor, flight condition and azimuth step of a command that trims the coupled rotor.
+#[derive(clap::Args, Debug)]
+pub struct TrimmedRotorArgs {
+    /// Rotor: the embedded `uh60a` or a rotor file (TOML, with its structural tables).
+    #[arg(long, default_value = "uh60a")]
+    pub model: String,
+    /// Flight condition: `hover`, `c8513` or a condition file (TOML).
+    #[arg(long, default_value = "c8513")]
+    pub condition: String,
+    /// Pitch-link stiffness K_pl (lbf/ft), replacing the model's.
+    #[arg(long)]
+    pub kpl_lb_per_ft: Option<f64>,
+    /// Azimuth step (deg); must divide 360.
+    #[arg(long, default_value_t = 2.0)]
+    pub dpsi_deg: f64,
+}
+
 pub fn run(c: RotorCommand) -> anyhow::Result<i32> {
     match c {
         RotorCommand::Fan(a) => run_fan(a),
@@ -60,6 +80,30 @@ pub fn load_model(name: &str, kpl_lb_per_ft: Option<f64>) -> anyhow::Result<Roto
     }
     m.structural_parts(name)?;
     Ok(m)
+}
+
+/// `--dpsi-deg d` checked as the coupled rotor checks its azimuth step.
+pub fn check_dpsi(d: f64) -> anyhow::Result<()> {
+    AeroelasticOptions {
+        dpsi_deg: d,
+        ..Default::default()
+    }
+    .validate()
+    .map_err(|e| bad_input(format!("--dpsi-deg {d}: {}", e.0)))
+}
+
+/// A trim progress line on stderr per revolution: loads and the time since `t0`.
+pub fn print_trim_progress(t0: Instant) -> impl FnMut(&TrimRecord) {
+    move |r| {
+        eprintln!(
+            "trim rev {:>3}  T {:>9.1} N  mx {:>9.1}  my {:>9.1} N m  [{:.0} s]",
+            r.rev,
+            r.y[0],
+            r.y[1],
+            r.y[2],
+            t0.elapsed().as_secs_f64()
+        )
+    }
 }
 
 fn run_fan(a: FanArgs) -> anyhow::Result<i32> {

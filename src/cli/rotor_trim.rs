@@ -7,22 +7,13 @@ use hhc::model::condition::Condition;
 use hhc::rotor::aeroelastic::AeroelasticOptions;
 use hhc::rotor::history::{run_rotor, RunSpec, ServoTable};
 use hhc::rotor::study::{self, TrimState};
+use super::rotor::check_dpsi;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
 pub struct TrimArgs {
-    /// Rotor: the embedded `uh60a` or a rotor file (TOML, with its structural tables).
-    #[arg(long, default_value = "uh60a")]
-    pub model: String,
-    /// Flight condition: `hover`, `c8513` or a condition file (TOML).
-    #[arg(long, default_value = "c8513")]
-    pub condition: String,
-    /// Pitch-link stiffness K_pl (lbf/ft), replacing the model's.
-    #[arg(long)]
-    pub kpl_lb_per_ft: Option<f64>,
-    /// Azimuth step (deg); must divide 360.
-    #[arg(long, default_value_t = 2.0)]
-    pub dpsi_deg: f64,
+    #[command(flatten)]
+    pub rotor: super::rotor::TrimmedRotorArgs,
     /// Revolutions allowed for the trim (perturbation revolutions included).
     #[arg(long, default_value_t = 40)]
     pub max_revs: usize,
@@ -71,24 +62,16 @@ fn out_dir(p: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(p).with_context(|| format!("cannot create --out {}", p.display()))
 }
 
-fn check_dpsi(d: f64) -> anyhow::Result<()> {
-    AeroelasticOptions {
-        dpsi_deg: d,
-        ..Default::default()
-    }
-    .validate()
-    .map_err(|e| bad_input(format!("--dpsi-deg {d}: {}", e.0)))
-}
-
 pub fn run_trim(a: TrimArgs) -> anyhow::Result<i32> {
-    let m = super::rotor::load_model(&a.model, a.kpl_lb_per_ft)?;
-    let cond = Condition::load(&a.condition)?;
-    check_dpsi(a.dpsi_deg)?;
+    let r = &a.rotor;
+    let m = super::rotor::load_model(&r.model, r.kpl_lb_per_ft)?;
+    let cond = Condition::load(&r.condition)?;
+    check_dpsi(r.dpsi_deg)?;
     let topts = study::trim_options(a.max_revs)
         .map_err(|e| bad_input(format!("--max-revs {}: {}", a.max_revs, e.0)))?;
     out_dir(&a.out)?;
     let aopts = AeroelasticOptions {
-        dpsi_deg: a.dpsi_deg,
+        dpsi_deg: r.dpsi_deg,
         ..Default::default()
     };
     let t0 = std::time::Instant::now();
@@ -106,7 +89,7 @@ pub fn run_trim(a: TrimArgs) -> anyhow::Result<i32> {
             t0.elapsed().as_secs_f64()
         );
     })?;
-    let state = TrimState::of(&a.model, &a.condition, a.dpsi_deg, &trimmed);
+    let state = TrimState::of(&r.model, &r.condition, r.dpsi_deg, &trimmed);
     hhc::report::rotor::write_trim_outputs(&a.out, &trimmed, &state, m.blades)?;
     let n = m.blades;
     eprintln!(
