@@ -547,13 +547,8 @@ fn output_rows<T: Num, const R: usize>(
     sy.copy_from_slice(&p.y0[i0..i0 + R]);
     sz.copy_from_slice(&st.zd[i0..i0 + R]);
     dot_rows2(&p.c, &st.x, &st.zx, i0, &mut sy, &mut sz);
-    for j in 0..NU {
-        for r in 0..R {
-            let du = p.d[(i0 + r) * NU + j] * u[j];
-            sy[r] += du;
-            sz[r] += du;
-        }
-    }
+    // D u into both, input by input (the same products).
+    dot_rows2(&p.d, u, u, i0, &mut sy, &mut sz);
     for r in 0..R {
         y[i0 + r] = sy[r];
         e[i0 + r] = sy[r] - sz[r];
@@ -575,13 +570,8 @@ fn state_rows<T: Num, const R: usize>(
     let mut sx = [T::ZERO; R];
     let mut sz = [T::ZERO; R];
     dot_rows2(&p.a, &st.x, &st.zx, i0, &mut sx, &mut sz);
-    for j in 0..NU {
-        for r in 0..R {
-            let bu = p.b[(i0 + r) * NU + j] * u[j];
-            sx[r] += bu;
-            sz[r] += bu;
-        }
-    }
+    // B u into both, input by input (the same products).
+    dot_rows2(&p.b, u, u, i0, &mut sx, &mut sz);
     dot_rows(&p.l[..p.n * NY], e, i0, &mut sz);
     xn[i0..i0 + R].copy_from_slice(&sx);
     zxn[i0..i0 + R].copy_from_slice(&sz);
