@@ -40,6 +40,24 @@ pub fn cases() -> Vec<Case> {
     ]
 }
 
+/// A uniform, untwisted straight beam of length `l` along x from the origin (y its second axis).
+fn along_x(
+    l: f64,
+    n_elem: usize,
+    order: usize,
+    sec: Section,
+) -> Result<BeamBuilder, StructureError> {
+    BeamBuilder::straight(
+        Vector3::zeros(),
+        Vector3::new(l, 0.0, 0.0),
+        Vector3::y(),
+        n_elem,
+        order,
+        SectionTable::uniform(sec),
+        |_| 0.0,
+    )
+}
+
 /// A straight cantilever along x from the origin, clamped to the ground at the root.
 pub fn cantilever(
     l: f64,
@@ -48,16 +66,7 @@ pub fn cantilever(
     sec: Section,
 ) -> Result<(System, BeamId), StructureError> {
     let mut sys = System::new();
-    let b = BeamBuilder::straight(
-        Vector3::zeros(),
-        Vector3::new(l, 0.0, 0.0),
-        Vector3::y(),
-        n_elem,
-        order,
-        SectionTable::uniform(sec),
-        |_| 0.0,
-    )?;
-    let bi = sys.add_beam(b)?;
+    let bi = sys.add_beam(along_x(l, n_elem, order, sec)?)?;
     sys.clamp_to_ground(sys.beam(bi).nodes[0])?;
     Ok((sys, bi))
 }
@@ -210,15 +219,7 @@ pub fn rotating_beam(
     let mut sys = System::new();
     let hub = sys.add_node(Vector3::zeros(), Matrix3::identity());
     drive_hub(&mut sys, hub, omega)?;
-    let mut b = BeamBuilder::straight(
-        Vector3::zeros(),
-        Vector3::x(),
-        Vector3::y(),
-        n_elem,
-        order,
-        SectionTable::uniform(sec),
-        |_| 0.0,
-    )?;
+    let mut b = along_x(1.0, n_elem, order, sec)?;
     if !hinged {
         b = b.root_node(hub);
     }
