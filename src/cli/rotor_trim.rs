@@ -1,13 +1,13 @@
 //! `hhc rotor trim` and `hhc rotor run`: the coupled aeroelastic rotor trimmed on its servos,
 //! and time histories from a trimmed state with commanded servo strokes (`docs/rotor.md`).
 
+use super::rotor::check_dpsi;
 use anyhow::Context;
 use hhc::error::bad_input;
 use hhc::model::condition::Condition;
 use hhc::rotor::aeroelastic::AeroelasticOptions;
 use hhc::rotor::history::{run_rotor, RunSpec, ServoTable};
 use hhc::rotor::study::{self, TrimState};
-use super::rotor::check_dpsi;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]

@@ -123,10 +123,16 @@ pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
             Ok(())
         },
     )?;
-    write_per_run(dir, "hhc_runs.csv", "controller,revs,steady", runs, |w, r| {
-        writeln!(w, "{},{},{}", r.controller, r.revs, r.steady)?;
-        Ok(())
-    })?;
+    write_per_run(
+        dir,
+        "hhc_runs.csv",
+        "controller,revs,steady",
+        runs,
+        |w, r| {
+            writeln!(w, "{},{},{}", r.controller, r.revs, r.steady)?;
+            Ok(())
+        },
+    )?;
     let mut head = String::from("controller,t_s");
     for (o, u) in OUTPUT_NAMES.iter().zip(OUTPUT_UNITS) {
         head += &format!(",{o}_{u}");

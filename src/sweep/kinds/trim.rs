@@ -40,7 +40,6 @@ struct Settings {
     max_revs: usize,
 }
 
-
 struct Prepared {
     model: RotorModel,
     condition: Condition,
