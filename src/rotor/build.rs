@@ -267,14 +267,7 @@ fn add_shaft(
     })?;
     let drive = Joint::new(
         sys,
-        JointKind::Revolute {
-            stiffness: 0.0,
-            damping: 0.0,
-            angle: Some(TimeFn::Linear {
-                offset: 0.0,
-                rate: omega,
-            }),
-        },
+        JointKind::driven_revolute(omega),
         base,
         hub,
         Vector3::zeros(),

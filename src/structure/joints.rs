@@ -66,6 +66,29 @@ pub enum JointKind {
     ConstantVelocity,
 }
 
+impl JointKind {
+    /// A revolute joint with no spring, damper or prescribed angle (a free hinge).
+    pub fn free_revolute() -> Self {
+        JointKind::Revolute {
+            stiffness: 0.0,
+            damping: 0.0,
+            angle: None,
+        }
+    }
+
+    /// A revolute joint whose angle is prescribed as `omega_rad_s t` (a rotor drive).
+    pub fn driven_revolute(omega_rad_s: f64) -> Self {
+        JointKind::Revolute {
+            stiffness: 0.0,
+            damping: 0.0,
+            angle: Some(TimeFn::Linear {
+                offset: 0.0,
+                rate: omega_rad_s,
+            }),
+        }
+    }
+}
+
 /// A joint between node A (or the ground) and node B.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joint {

@@ -424,14 +424,7 @@ pub fn demo_rotor(
 /// The rotor drive of the verification models: a revolute joint to ground at the origin about z
 /// whose angle is prescribed as `omega t` (rad/s).
 fn drive_hub(sys: &mut System, hub: NodeId, omega: f64) -> Result<(), StructureError> {
-    let drive = JointKind::Revolute {
-        stiffness: 0.0,
-        damping: 0.0,
-        angle: Some(TimeFn::Linear {
-            offset: 0.0,
-            rate: omega,
-        }),
-    };
+    let drive = JointKind::driven_revolute(omega);
     let joint = Joint::new(sys, drive, None, hub, Vector3::zeros(), Matrix3::identity())?;
     sys.add_joint(joint)?;
     Ok(())
@@ -484,12 +477,7 @@ fn add_hinge(
     at: Vector3<f64>,
     axes: Matrix3<f64>,
 ) -> Result<(), StructureError> {
-    let hinge = JointKind::Revolute {
-        stiffness: 0.0,
-        damping: 0.0,
-        angle: None,
-    };
-    let joint = Joint::new(sys, hinge, parent, child, at, axes)?;
+    let joint = Joint::new(sys, JointKind::free_revolute(), parent, child, at, axes)?;
     sys.add_joint(joint)?;
     Ok(())
 }
