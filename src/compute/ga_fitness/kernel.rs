@@ -599,11 +599,7 @@ fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -
     };
     let mut xn = vec![T::ZERO; n];
     let mut zxn = vec![T::ZERO; n];
-    let mut acc = T::ZERO;
-    let mut amp = [T::ZERO; NU / 2];
-    let steps = prm.steps as usize;
-    let start = steps.saturating_sub(prm.window as usize);
-    for k in 0..steps {
+    windowed_cost(p, prm, || {
         let mut u = [T::ZERO; NU];
         row_blocks!(NU, command_rows(&st, kx, kd, &mut u));
         let mut y = [T::ZERO; NY];
@@ -613,6 +609,24 @@ fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -
         row_blocks!(NY, disturbance_rows(&mut st, &e));
         std::mem::swap(&mut st.x, &mut xn);
         std::mem::swap(&mut st.zx, &mut zxn);
+        (y, u)
+    })
+}
+
+/// `prm.steps` samples of the closed loop, `sample` advancing it by one and returning that
+/// sample's `(y, u)`; the last `prm.window` of them summed by [`accumulate`].
+#[inline(always)]
+fn windowed_cost<T: Num>(
+    p: &PlantData<T>,
+    prm: &FitnessParams,
+    mut sample: impl FnMut() -> ([T; NY], [T; NU]),
+) -> (T, [T; NU / 2]) {
+    let mut acc = T::ZERO;
+    let mut amp = [T::ZERO; NU / 2];
+    let steps = prm.steps as usize;
+    let start = steps.saturating_sub(prm.window as usize);
+    for k in 0..steps {
+        let (y, u) = sample();
         if k >= start {
             accumulate(p, &y, &u, &mut acc, &mut amp);
         }
@@ -694,11 +708,7 @@ fn simulate_on_truth<T: Num>(
     let mut zx = vec![T::ZERO; n];
     let mut zxn = vec![T::ZERO; n];
     let mut zd = [T::ZERO; NY];
-    let mut acc = T::ZERO;
-    let mut amp = [T::ZERO; NU / 2];
-    let steps = prm.steps as usize;
-    let start = steps.saturating_sub(prm.window as usize);
-    for k in 0..steps {
+    windowed_cost(p, prm, || {
         let mut u = [T::ZERO; NU];
         for (i, ui) in u.iter_mut().enumerate() {
             let mut s = T::ZERO;
@@ -764,9 +774,6 @@ fn simulate_on_truth<T: Num>(
         }
         std::mem::swap(&mut xt, &mut xtn);
         std::mem::swap(&mut zx, &mut zxn);
-        if k >= start {
-            accumulate(p, &y, &u, &mut acc, &mut amp);
-        }
-    }
-    (acc, amp)
+        (y, u)
+    })
 }
