@@ -75,6 +75,14 @@ fn gemm_into<T: Num>(
     }
 }
 
+/// A new vector of `len` zeros written by `fill` (the allocating forms of the `_into` kernels).
+#[inline(always)]
+fn filled<T: Num>(len: usize, fill: impl FnOnce(&mut [T])) -> Vec<T> {
+    let mut out = vec![T::ZERO; len];
+    fill(&mut out);
+    out
+}
+
 /// `out = a (r x k) * b (k x c)`; each entry sums over `l` in increasing order, as the shader
 /// does.
 #[inline(always)]
@@ -85,9 +93,7 @@ fn matmul_into<T: Num>(out: &mut [T], a: &[T], b: &[T], r: usize, k: usize, c: u
 /// `a (r x k) * b (k x c)` ([`matmul_into`]).
 #[inline(always)]
 fn matmul<T: Num>(a: &[T], b: &[T], r: usize, k: usize, c: usize) -> Vec<T> {
-    let mut out = vec![T::ZERO; r * c];
-    matmul_into(&mut out, a, b, r, k, c);
-    out
+    filled(r * c, |out| matmul_into(out, a, b, r, k, c))
 }
 
 /// `out = a' (a is k x r) * b (k x c)`, summed over `l` in increasing order.
@@ -99,9 +105,7 @@ fn matmul_tn_into<T: Num>(out: &mut [T], a: &[T], b: &[T], k: usize, r: usize, c
 /// `a' (a is k x r) * b (k x c)` ([`matmul_tn_into`]).
 #[inline(always)]
 fn matmul_tn<T: Num>(a: &[T], b: &[T], k: usize, r: usize, c: usize) -> Vec<T> {
-    let mut out = vec![T::ZERO; r * c];
-    matmul_tn_into(&mut out, a, b, k, r, c);
-    out
+    filled(r * c, |out| matmul_tn_into(out, a, b, k, r, c))
 }
 
 /// `t` = transpose of an r x c matrix.
@@ -117,9 +121,7 @@ fn transpose_into<T: Num>(t: &mut [T], a: &[T], r: usize, c: usize) {
 /// Transpose of an r x c matrix.
 #[inline(always)]
 fn transpose<T: Num>(a: &[T], r: usize, c: usize) -> Vec<T> {
-    let mut t = vec![T::ZERO; r * c];
-    transpose_into(&mut t, a, r, c);
-    t
+    filled(r * c, |t| transpose_into(t, a, r, c))
 }
 
 /// Swap `v[a]` and `v[b]` in the lanes of `m`.
@@ -545,13 +547,8 @@ fn output_rows<T: Num, const R: usize>(
     sy.copy_from_slice(&p.y0[i0..i0 + R]);
     sz.copy_from_slice(&st.zd[i0..i0 + R]);
     dot_rows2(&p.c, &st.x, &st.zx, i0, &mut sy, &mut sz);
-    for j in 0..NU {
-        for r in 0..R {
-            let du = p.d[(i0 + r) * NU + j] * u[j];
-            sy[r] += du;
-            sz[r] += du;
-        }
-    }
+    // D u into both, input by input (the same products).
+    dot_rows2(&p.d, u, u, i0, &mut sy, &mut sz);
     for r in 0..R {
         y[i0 + r] = sy[r];
         e[i0 + r] = sy[r] - sz[r];
@@ -573,13 +570,8 @@ fn state_rows<T: Num, const R: usize>(
     let mut sx = [T::ZERO; R];
     let mut sz = [T::ZERO; R];
     dot_rows2(&p.a, &st.x, &st.zx, i0, &mut sx, &mut sz);
-    for j in 0..NU {
-        for r in 0..R {
-            let bu = p.b[(i0 + r) * NU + j] * u[j];
-            sx[r] += bu;
-            sz[r] += bu;
-        }
-    }
+    // B u into both, input by input (the same products).
+    dot_rows2(&p.b, u, u, i0, &mut sx, &mut sz);
     dot_rows(&p.l[..p.n * NY], e, i0, &mut sz);
     xn[i0..i0 + R].copy_from_slice(&sx);
     zxn[i0..i0 + R].copy_from_slice(&sz);
@@ -607,11 +599,7 @@ fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -
     };
     let mut xn = vec![T::ZERO; n];
     let mut zxn = vec![T::ZERO; n];
-    let mut acc = T::ZERO;
-    let mut amp = [T::ZERO; NU / 2];
-    let steps = prm.steps as usize;
-    let start = steps.saturating_sub(prm.window as usize);
-    for k in 0..steps {
+    windowed_cost(p, prm, || {
         let mut u = [T::ZERO; NU];
         row_blocks!(NU, command_rows(&st, kx, kd, &mut u));
         let mut y = [T::ZERO; NY];
@@ -621,6 +609,24 @@ fn simulate<T: Num>(p: &PlantData<T>, kx: &[T], kd: &[T], prm: &FitnessParams) -
         row_blocks!(NY, disturbance_rows(&mut st, &e));
         std::mem::swap(&mut st.x, &mut xn);
         std::mem::swap(&mut st.zx, &mut zxn);
+        (y, u)
+    })
+}
+
+/// `prm.steps` samples of the closed loop, `sample` advancing it by one and returning that
+/// sample's `(y, u)`; the last `prm.window` of them summed by [`accumulate`].
+#[inline(always)]
+fn windowed_cost<T: Num>(
+    p: &PlantData<T>,
+    prm: &FitnessParams,
+    mut sample: impl FnMut() -> ([T; NY], [T; NU]),
+) -> (T, [T; NU / 2]) {
+    let mut acc = T::ZERO;
+    let mut amp = [T::ZERO; NU / 2];
+    let steps = prm.steps as usize;
+    let start = steps.saturating_sub(prm.window as usize);
+    for k in 0..steps {
+        let (y, u) = sample();
         if k >= start {
             accumulate(p, &y, &u, &mut acc, &mut amp);
         }
@@ -702,11 +708,7 @@ fn simulate_on_truth<T: Num>(
     let mut zx = vec![T::ZERO; n];
     let mut zxn = vec![T::ZERO; n];
     let mut zd = [T::ZERO; NY];
-    let mut acc = T::ZERO;
-    let mut amp = [T::ZERO; NU / 2];
-    let steps = prm.steps as usize;
-    let start = steps.saturating_sub(prm.window as usize);
-    for k in 0..steps {
+    windowed_cost(p, prm, || {
         let mut u = [T::ZERO; NU];
         for (i, ui) in u.iter_mut().enumerate() {
             let mut s = T::ZERO;
@@ -772,9 +774,6 @@ fn simulate_on_truth<T: Num>(
         }
         std::mem::swap(&mut xt, &mut xtn);
         std::mem::swap(&mut zx, &mut zxn);
-        if k >= start {
-            accumulate(p, &y, &u, &mut acc, &mut amp);
-        }
-    }
-    (acc, amp)
+        (y, u)
+    })
 }
