@@ -188,7 +188,7 @@ fn slider_crank_keeps_constraints() {
     let zaxes = Matrix3::from_columns(&[Vector3::x(), Vector3::y(), Vector3::z()]);
     let drive = Joint::new(
         &sys,
-        common::driven_revolute(omega),
+        hhc::structure::JointKind::driven_revolute(omega),
         None,
         crank,
         Vector3::zeros(),

@@ -193,7 +193,7 @@ fn line_load_hook_angular_velocity_of_spinning_beams() {
         let hub = sys.add_node(Vector3::zeros(), Matrix3::identity());
         let j = Joint::new(
             &sys,
-            common::driven_revolute(omega),
+            hhc::structure::JointKind::driven_revolute(omega),
             None,
             hub,
             Vector3::zeros(),

@@ -259,15 +259,6 @@ pub fn random_geometry(
     (s, p)
 }
 
-/// A revolute joint whose angle is prescribed as `rate t` (rad/s, from 0): a rotor drive.
-pub fn driven_revolute(rate: f64) -> hhc::structure::JointKind {
-    hhc::structure::JointKind::Revolute {
-        stiffness: 0.0,
-        damping: 0.0,
-        angle: Some(hhc::structure::TimeFn::Linear { offset: 0.0, rate }),
-    }
-}
-
 /// An untwisted beam of the uniform section `sec` from `ends[0]` to `ends[1]` (section axis 2
 /// toward `y_hint`): `n_elem` elements of order `order`.
 pub fn uniform_beam(
