@@ -3,7 +3,7 @@
 //! A multibody rotor simulator (elastic blades, hinges, dampers, pitch links, swashplate, servos),
 //! rotor aerodynamics (blade elements, dynamic inflow, dynamic stall, free-vortex wake), the HHC
 //! control chain (identification, balanced reduction, LQG, T-matrix, genetic tuning) and a
-//! parametric sweep engine. See `DESIGN.md` in the project's shared folder for the architecture.
+//! parametric sweep engine. See `docs/architecture.md` for the architecture.
 //!
 //! Modules:
 //! - [`aero`]: airfoil tables, blade-element sections, dynamic inflow, dynamic stall, free wake.

@@ -22,8 +22,8 @@
 //! unit span ([`super::section::section_loads`]) are returned in S and in G (force N/m; moment
 //! N m/m about the reference point, `m_ref y_s`), with c_l, c_d, c_m, c_n, alpha and Mach.
 //!
-//! **Module contract** (DESIGN.md "How physics modules look"): [`SectionParams`] (read-only),
-//! [`SectionState`], [`SectionInput`], [`SectionOutput`]; [`init`], [`update_states`]
+//! **Module contract** (docs/architecture.md, "The module contract"): [`SectionParams`]
+//! (read-only), [`SectionState`], [`SectionInput`], [`SectionOutput`]; [`init`], [`update_states`]
 //! (`t` and `dt` in seconds) and [`calc_output`]. A driver calls `calc_output(t, u, s)` for the
 //! loads at time t, then `update_states(t, dt, u, s)` to advance the section to t + dt.
 //!

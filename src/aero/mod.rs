@@ -16,8 +16,9 @@
 //! - [`wake`]: the Bhagwat-Leishman free-vortex wake (lifting line + vortex lattice, PC2B).
 //! - [`verify`]: the module's `hhc verify` cases.
 //!
-//! Time-domain models (inflow, stall, blade sections) follow DESIGN.md: `Params`, `State`, `Input`, `Output`,
-//! `init`, `update_states`, `calc_output`. SI units inside; degrees only in `_deg` names.
+//! Time-domain models (inflow, stall, blade sections) follow docs/architecture.md: `Params`,
+//! `State`, `Input`, `Output`, `init`, `update_states`, `calc_output`. SI units inside; degrees
+//! only in `_deg` names.
 
 pub mod airfoil;
 pub mod blade;

@@ -7,9 +7,9 @@
 //! modal coordinates (columns of T scaled to unit largest displacement, m). The physical field is
 //! `x = T q`.
 //!
-//! Use in the multibody solver: `hhc::structure::System::add_superelement`. Following DESIGN.md's
-//! `cms -> structure` direction, the data type and its construction from reduced matrices live in
-//! `crate::structure::superelement` (re-exported here); this module adds
+//! Use in the multibody solver: `hhc::structure::System::add_superelement`. Following
+//! docs/architecture.md's `cms -> structure` direction, the data type and its construction from
+//! reduced matrices live in `crate::structure::superelement` (re-exported here); this module adds
 //! [`SuperElement::from_reduction`], [`SuperElement::internal_force`] and
 //! [`SuperElement::rigid_translation_mass`]:
 //! - boundary node k is tied to multibody node `mb_node` (the shaft base): the node's

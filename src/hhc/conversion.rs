@@ -4,10 +4,10 @@
 //! time-domain servo command generator.
 //!
 //! # Derivation
-//! Blade `k` (1-based) sits at `psi_k = psi + 2 pi (k-1)/N` (DESIGN.md). Eq. 3.3 of the thesis
-//! is the rotating-frame pitch of every blade in its own azimuth: since `N psi_k = N psi + 2 pi
-//! (k-1)`, `(N+1) psi_k = (N+1) psi + 2 pi (k-1)/N (mod 2 pi)` and `(N-1) psi_k = (N-1) psi -
-//! 2 pi (k-1)/N (mod 2 pi)`,
+//! Blade `k` (1-based) sits at `psi_k = psi + 2 pi (k-1)/N` (docs/architecture.md). Eq. 3.3 of the
+//! thesis is the rotating-frame pitch of every blade in its own azimuth: since
+//! `N psi_k = N psi + 2 pi (k-1)`, `(N+1) psi_k = (N+1) psi + 2 pi (k-1)/N (mod 2 pi)` and
+//! `(N-1) psi_k = (N-1) psi - 2 pi (k-1)/N (mod 2 pi)`,
 //!
 //! ```text
 //! theta_k = thc_N cos N psi_k + ths_N sin N psi_k + thc_Np1 cos (N+1) psi_k
@@ -94,7 +94,7 @@ pub fn validate(k: &SwashplateKinematics) -> Result<(), ConversionError> {
 }
 
 /// Eq. 3.4: fixed-frame N/rev amplitudes `[A_c, A_s, C_c, C_s, S_c, S_s]` of
-/// `theta0, theta1c, theta1s` (rad) from the HHC inputs `u` (rad, DESIGN.md order).
+/// `theta0, theta1c, theta1s` (rad) from the HHC inputs `u` (rad, docs/architecture.md order).
 pub fn fixed_frame_matrix() -> Matrix6<f64> {
     Matrix6::from_row_slice(&[
         1.0, 0.0, 0.0, 0.0, 0.0, 0.0, // A_c = thc_N

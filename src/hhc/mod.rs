@@ -23,10 +23,10 @@ pub mod nonlinear;
 pub mod plant;
 pub mod tmatrix;
 
-/// Names of the six HHC inputs, DESIGN.md order (rad).
+/// Names of the six HHC inputs, docs/architecture.md order (rad).
 pub const INPUT_NAMES: [&str; 6] = [
     "th_c_N", "th_s_N", "th_c_Np1", "th_s_Np1", "th_c_Nm1", "th_s_Nm1",
 ];
 
-/// Names of the six HHC outputs, DESIGN.md order (N, N, N m, N m, N m, N m).
+/// Names of the six HHC outputs, docs/architecture.md order (N, N, N m, N m, N m, N m).
 pub const OUTPUT_NAMES: [&str; 6] = ["fz_c", "fz_s", "mx_c", "mx_s", "my_c", "my_s"];

@@ -11,8 +11,8 @@
 //! ```
 //!
 //! Both models share the time base of `plant.toml`: continuous when `dt_s = 0`, discrete with
-//! sample time `dt_s` (s) otherwise. Inputs in rad, outputs in N and N m, DESIGN.md order.
-//! The baseline `y0` is the uncontrolled N/rev harmonic vector of the trimmed rotor (the
+//! sample time `dt_s` (s) otherwise. Inputs in rad, outputs in N and N m, docs/architecture.md
+//! order. The baseline `y0` is the uncontrolled N/rev harmonic vector of the trimmed rotor (the
 //! disturbance the controller cancels); `y_max` and `u_max_rad` are the normalizations of the
 //! LQG weights (thesis eqs. 3.10-3.11).
 
@@ -33,7 +33,7 @@ pub struct PlantMeta {
     pub omega_rad_s: f64,
     /// Number of blades N.
     pub blades: usize,
-    /// Uncontrolled N/rev harmonics `y0` (N, N m), DESIGN.md output order.
+    /// Uncontrolled N/rev harmonics `y0` (N, N m), docs/architecture.md output order.
     pub baseline_y: [f64; 6],
     /// Output normalization of Q (eq. 3.10): the largest |y_i| seen in identification (N, N m).
     pub y_max: [f64; 6],

@@ -2,9 +2,9 @@
 //! condition. Used by the blade-element aerodynamics (`hhc aero rotor`), the free-vortex wake
 //! (`hhc wake ...`) and, later, the full rotor model. Documented in `docs/rotor_model.md`.
 //!
-//! Frames (DESIGN.md): hub non-rotating frame H with x aft (downstream), y starboard, z up along
-//! the shaft; rotation counter-clockwise seen from above; blade 1 at azimuth psi = 0 points aft;
-//! blade k sits at psi + 2 pi (k-1)/N. The free stream relative to the hub, in H, is
+//! Frames (docs/architecture.md): hub non-rotating frame H with x aft (downstream), y starboard, z
+//! up along the shaft; rotation counter-clockwise seen from above; blade 1 at azimuth psi = 0
+//! points aft; blade k sits at psi + 2 pi (k-1)/N. The free stream relative to the hub, in H, is
 //! [`Flight::freestream_h`]: in level flight with the shaft tilted forward (alpha_s < 0) the air
 //! moves aft and down through the disk.
 

@@ -1,4 +1,4 @@
-//! Plots of run results (DESIGN.md: `report/`).
+//! Plots of run results (docs/architecture.md: `report/`).
 //!
 //! [`svg`]: line charts written as SVG text — panels stacked vertically, each with axes, "nice"
 //! ticks, labelled series (solid or dashed) and a legend. SVG is written directly: its text is

@@ -10,8 +10,9 @@
 //! f_nc  = (2/M) sum_{j=k-M+1..k} f_j cos(n psi_j),   f_ns = (2/M) sum f_j sin(n psi_j)
 //! ```
 //!
-//! so that `f(psi) = f_0 + sum_n (f_nc cos n psi + f_ns sin n psi)` (DESIGN.md convention). The
-//! sliding update uses `psi_{k-M} = psi_k - 2 pi`, hence `cos(n psi_{k-M}) = cos(n psi_k)`:
+//! so that `f(psi) = f_0 + sum_n (f_nc cos n psi + f_ns sin n psi)` (docs/architecture.md
+//! convention). The sliding update uses `psi_{k-M} = psi_k - 2 pi`, hence
+//! `cos(n psi_{k-M}) = cos(n psi_k)`:
 //!
 //! ```text
 //! f_nc(k) = f_nc(k-1) + (2/M) (f_k - f_{k-M}) cos(n psi_k)     (and likewise for sin, f_0)

@@ -6,7 +6,7 @@
 //! `psi_F`, `psi_F + 90 deg`, `psi_F + 180 deg`, radius `r_s`) and the pitch links (on the rotating
 //! plate at radius `r_pl`, leading their blade by the angle `delta`, horn arm `a`), the blade at
 //! azimuth psi has, to first order in the angles, the pitch
-//! `theta(psi) = theta_0 + theta_1c cos psi + theta_1s sin psi` (DESIGN.md) with
+//! `theta(psi) = theta_0 + theta_1c cos psi + theta_1s sin psi` (docs/architecture.md) with
 //!
 //! ```text
 //! u_F = K_cz theta_0 + r ( theta_1c cos(phi_pl)          + theta_1s sin(phi_pl)          )

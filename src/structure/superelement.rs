@@ -38,10 +38,10 @@
 //! do not apply to a model with a super-element (statics reports an error; the linearization adds
 //! the super-element's matrices without spin terms).
 //!
-//! Dependency direction (DESIGN.md: `cms -> structure`): the data type [`SuperElement`] and its
-//! construction from reduced matrices with modal damping ([`SuperElement::from_matrices`]) live
-//! here; `crate::cms::superelement` re-exports them and adds `SuperElement::from_reduction` from a
-//! `cms::Reduction`. `structure` does not use `cms`.
+//! Dependency direction (docs/architecture.md: `cms -> structure`): the data type [`SuperElement`]
+//! and its construction from reduced matrices with modal damping ([`SuperElement::from_matrices`])
+//! live here; `crate::cms::superelement` re-exports them and adds `SuperElement::from_reduction`
+//! from a `cms::Reduction`. `structure` does not use `cms`.
 //!
 //! Modal damping: with `(K_mm, M_mm)` the modal block and `Psi` its M_mm-normalized
 //! eigenvectors (`Psi' K_mm Psi = diag(omega^2)`), `C_mm = M_mm Psi diag(2 zeta_j omega_j) Psi'

@@ -100,7 +100,7 @@ pub fn fit_report(
     Ok(FitReport { rows, simulated })
 }
 
-/// Unit suffixes of the HHC outputs in column names (DESIGN.md order).
+/// Unit suffixes of the HHC outputs in column names (docs/architecture.md order).
 pub const OUTPUT_UNITS: [&str; 6] = ["n", "n", "nm", "nm", "nm", "nm"];
 
 /// Write the plant folder, `fit.csv`, `authority.csv` and the step-response CSVs and SVGs for the

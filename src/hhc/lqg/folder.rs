@@ -23,7 +23,7 @@ pub struct DesignFile {
     pub weights: Weights,
     /// Kalman filter noise model.
     pub noise: NoiseOptions,
-    /// Static optimum of the HHC inputs (rad), DESIGN.md input order.
+    /// Static optimum of the HHC inputs (rad), docs/architecture.md input order.
     pub u_opt_rad: [f64; 6],
     /// Predicted residual harmonics at the optimum (N, N m).
     pub y_opt: [f64; 6],

@@ -79,9 +79,9 @@ fn synth(stage: &str) -> impl FnOnce(ControlError) -> LqgError + '_ {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Weights {
-    /// Output penalties alpha_1..6 (DESIGN.md output order).
+    /// Output penalties alpha_1..6 (docs/architecture.md output order).
     pub alpha: [f64; 6],
-    /// Input penalties beta_1..6 (DESIGN.md input order).
+    /// Input penalties beta_1..6 (docs/architecture.md input order).
     pub beta: [f64; 6],
 }
 

@@ -82,8 +82,8 @@ fn write_per_run(
     })
 }
 
-/// Write `hhc_summary.csv`, `hhc_inputs.csv`, `hhc_history.csv`, `hhc_hub_loads.csv` and the
-/// plots into `dir` (created if missing).
+/// Write `hhc_summary.csv`, `hhc_runs.csv`, `hhc_inputs.csv`, `hhc_history.csv`,
+/// `hhc_hub_loads.csv` and the plots into `dir` (created if missing).
 pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
     write_per_run(

@@ -26,7 +26,7 @@ use std::f64::consts::PI;
 /// The quasi-static test rotor.
 #[derive(Debug, Clone)]
 pub struct QuasiStaticRotor {
-    /// Quasi-static gain `G` (N or N m per rad), DESIGN.md orders.
+    /// Quasi-static gain `G` (N or N m per rad), docs/architecture.md orders.
     pub g: Matrix6<f64>,
     /// Baseline harmonics `y0` (N, N m).
     pub y0: [f64; 6],
