@@ -5,6 +5,8 @@
 //! - hover thrust of the elastic rotor with the free wake against the rigid-blade free wake
 //!   (`aero::wake::coupled::run`, same collective and coning) and against the elastic rotor
 //!   with Peters-He inflow;
+//! - forward flight (c8513): the wake convects with the condition's free stream, and the thrust
+//!   is periodic and below Peters-He's by about what the rigid blades show;
 //! - stiff blades: the lifting line is the rigid blade's straight line;
 //! - bad input (tip loss, wake step not a multiple of the rotor step) names the field.
 //!
@@ -195,6 +197,59 @@ fn hover_thrust_against_the_rigid_free_wake_and_peters_he() {
     // +2.8 % and +5.1 %), by less than the 3-8 % a Prandtl tip loss takes off a hovering rotor.
     let d = (t_ph - t_fw) / t_fw;
     assert!(d > 0.0 && d < 0.08, "Peters-He {t_ph} vs free wake {t_fw}");
+}
+
+/// Revolution means of the hub thrust fz (N) of the coarse rotor with `inflow` at c8513, from
+/// the trimmed c8513 strokes (theta0 15.75, theta1c 1.86, theta1s -1.26 deg), 3 deg steps: one
+/// revolution ramping the cyclic on, 3 settling, `revs` recorded.
+fn c8513_thrust_by_revolution(inflow: InflowModel, revs: usize) -> Vec<f64> {
+    use hhc::rotor::history::{run_rotor, RunSpec};
+    let m = coarse(inflow);
+    let c = Condition::load("c8513").unwrap();
+    let kin = SwashplateKinematics::from_model(&m).unwrap();
+    let spec = RunSpec {
+        u0_m: kin.servo_strokes([15.75, 1.86, -1.26].map(f64::to_radians)),
+        dpsi_deg: 3.0,
+        settle_revs: 3,
+        revs,
+        command: None,
+    };
+    let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
+    let n = run.steps_per_rev;
+    run.steps
+        .steps
+        .chunks(n)
+        .map(|rev| rev.iter().map(|s| s.hub[2]).sum::<f64>() / n as f64)
+        .collect()
+}
+
+/// Forward flight: the driven wake convects with the flight condition's free stream. It took
+/// the rotor file's own `[flight]` (hover for the embedded UH-60A) until 2026-12-22, so at c8513
+/// the blades flew into a wake that stayed under the rotor: 30-40 kN, swinging by +-15 % from
+/// one revolution to the next, against 79 kN with Peters-He. Now the revolution means are
+/// periodic and the thrust is below Peters-He's by about what the rigid blades show (measured:
+/// 63.6-64.2 kN against 79.9 kN, -20 %; the rigid-blade `hhc aero rotor` at the same controls
+/// and no flapping: free wake 110.0 kN against Peters-He 122.0 kN, -10 %; a wake of 12 trailers,
+/// 2 revolutions, 6 deg steps: 61-62 kN). Holds: the swing of the recorded revolution means
+/// under 4 % of their mean, and the free wake's thrust between 70 % and 100 % of Peters-He's.
+#[test]
+fn forward_flight_wake_convects_with_the_flight_condition() {
+    let wake = c8513_thrust_by_revolution(InflowModel::FreeWake, 4);
+    let ph = c8513_thrust_by_revolution(InflowModel::PetersHe, 1);
+    eprintln!("c8513 thrust by revolution, free wake: {wake:.0?}; Peters-He: {ph:.0?}");
+    let mean = wake.iter().sum::<f64>() / wake.len() as f64;
+    let swing = wake.iter().cloned().fold(f64::MIN, f64::max)
+        - wake.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(
+        swing < 0.04 * mean,
+        "revolution means swing by {swing:.0} N of {mean:.0} N"
+    );
+    let ratio = mean / ph[0];
+    assert!(
+        (0.7..1.0).contains(&ratio),
+        "free wake {mean:.0} N against Peters-He {:.0} N ({ratio:.3})",
+        ph[0]
+    );
 }
 
 /// Stiff blades (EI and GJ x 1000): the lifting-line nodes lie on the straight line of the

@@ -329,7 +329,7 @@ impl AeroelasticRotor {
                             .collect()
                     })
                     .collect();
-                let w = WakeInflow::new(m, every, &rotor.system, &rotor.blades, refs)?;
+                let w = WakeInflow::new(m, flight, every, &rotor.system, &rotor.blades, refs)?;
                 Inflow::Wake(Box::new(w))
             }
         };

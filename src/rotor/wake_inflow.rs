@@ -22,7 +22,8 @@
 //!    constant beyond the outermost stations);
 //! 3. **wake step**: the wake relaxes that circulation into its bound vortex (`wake.relax`),
 //!    rolls it up, sheds it and convects its markers with the lifting line at the new nodes
-//!    (the same march as the rigid-blade wake);
+//!    (the same march as the rigid-blade wake), in the free stream of the flight state the
+//!    rotor flies (not the rotor file's own `[flight]`);
 //! 4. **induced velocity**: the Biot-Savart sum of the whole wake (every blade's bound vortex
 //!    and trailed and shed filaments, the wake's evaluator) at the actual positions of the
 //!    stations (the beam load points) is stored and **held** over the next `k` rotor steps,
@@ -54,7 +55,7 @@ use crate::aero::wake::driven::BladeDrive;
 use crate::aero::wake::{Evaluator, FreeWake, WakeError};
 use crate::aero::AeroError;
 use crate::compute::biot_savart::Points;
-use crate::model::rotor::{RotorModel, WakeInitial};
+use crate::model::rotor::{Flight, RotorModel, WakeInitial};
 use crate::structure::beam::LoadPoint;
 use crate::structure::System;
 use nalgebra::Vector3;
@@ -163,11 +164,12 @@ fn lifting_line(
 }
 
 impl WakeInflow {
-    /// The driven wake of `m` on the rotor `sys` (its present configuration gives the start's
-    /// lifting line), stepped every `every` rotor steps ([`steps_per_wake_step`]), with the
-    /// aerodynamic stations of each blade.
+    /// The driven wake of `m` in the flight state `flight` on the rotor `sys` (its present
+    /// configuration gives the start's lifting line), stepped every `every` rotor steps
+    /// ([`steps_per_wake_step`]), with the aerodynamic stations of each blade.
     pub(super) fn new(
         m: &RotorModel,
+        flight: &Flight,
         every: usize,
         sys: &System,
         blades: &[BladeHandles],
@@ -175,7 +177,13 @@ impl WakeInflow {
     ) -> Result<Self, AeroError> {
         let backend = crate::compute::Backend::from_env()?;
         let eval = Evaluator::for_options(&m.wake, backend);
-        let mut wake = FreeWake::new(m, &m.wake, eval).map_err(wake_err)?;
+        // The wake convects with the free stream of the flight state the rotor flies, not with
+        // the rotor file's own `[flight]` (a trim or run takes its condition from elsewhere).
+        let flown = RotorModel {
+            flight: flight.clone(),
+            ..m.clone()
+        };
+        let mut wake = FreeWake::new(&flown, &m.wake, eval).map_err(wake_err)?;
         let node_r_m: Vec<f64> = wake.span().node_r.iter().map(|r| r * m.radius_m).collect();
         let qc_offset_m: Vec<f64> = wake
             .span()
