@@ -361,14 +361,16 @@ fn drive(p: &OneraParams, u: &OneraInput) -> Result<Drive, AeroError> {
     let t = &p.table;
     let at = |x: f64| t.coeffs(x, u.mach);
     let att = |x: f64| at(x.clamp(f.stall_neg, f.stall_pos));
-    let defl = |x: f64| -> Result<(f64, f64, f64), AeroError> {
+    // deflections at x with the attached-flow coefficients c at x
+    let defl_with = |x: f64, c: Coeffs| -> Result<(f64, f64, f64), AeroError> {
         let s = at(x)?;
-        let c = att(x)?;
         Ok((f.slope * (x - f.alpha0) - s.cl, c.cd - s.cd, c.cm - s.cm))
     };
+    let defl = |x: f64| defl_with(x, att(x)?);
     let ac = o.ac;
     let ap = o.ap;
-    let (dcl, dcd, dcm) = defl(ac)?;
+    // at ac the attached-flow coefficients are the output's (looked up once)
+    let (dcl, dcd, dcm) = defl_with(ac, o.att)?;
     let h = 0.1f64.to_radians();
     let (l1, d1, m1) = defl(ac + h)?;
     let (l0, d0, m0) = defl(ac - h)?;
