@@ -270,12 +270,13 @@ impl AeroelasticRotor {
         integ.p.tol = opts.newton_tol;
         // the inflow: finite-state parameters, or the free wake's rotor steps per wake step
         // (its options refused here, before the statics of the start, if bad)
-        let finite =
-            match inflow_kind(m).map_err(input_error)? {
-                Some(k) => Ok(InflowParams::new(k)?),
-                None => Err(super::wake_inflow::steps_per_wake_step(m, opts.dpsi_deg)
-                    .map_err(input_error)?),
-            };
+        let choice = match inflow_kind(m).map_err(input_error)? {
+            Some(k) => InflowChoice::Finite(InflowParams::new(k)?),
+            None => InflowChoice::Wake {
+                every: super::wake_inflow::steps_per_wake_step(m, opts.dpsi_deg)
+                    .map_err(input_error)?,
+            },
+        };
         let airfoils = SpanAirfoils::from_model(m, &crate::aero::c81::by_name)?;
         let models = be::section_models(&airfoils, m.aero.dynamic_stall)?;
         let rr = m.radius_m;
@@ -296,9 +297,10 @@ impl AeroelasticRotor {
                     weight_m: lp.weight_m,
                     params: Arc::new(SectionParams::of_rotor(m, &airfoils, &models, r / rr)),
                     state: SectionState::default(),
-                    shapes: finite
-                        .as_ref()
-                        .map_or_else(|_| Vec::new(), |p| p.shapes(r / rr)),
+                    shapes: match &choice {
+                        InflowChoice::Finite(p) => p.shapes(r / rr),
+                        InflowChoice::Wake { .. } => Vec::new(),
+                    },
                 });
             }
             stations.push(v);
@@ -310,12 +312,12 @@ impl AeroelasticRotor {
             lambda_c: -v_inf_h.z / vt,
         };
         settle(&mut rotor, &integ, servo_m)?;
-        let inflow = match finite {
-            Ok(p) => {
+        let inflow = match choice {
+            InflowChoice::Finite(p) => {
                 let st = inflow::init(&p, &flow_in, None)?;
                 Inflow::Finite(p, st, flow_in)
             }
-            Err(every) => {
+            InflowChoice::Wake { every } => {
                 // the wake starts from the lifting line of the settled (in-vacuo) blades
                 let refs = stations
                     .iter()
@@ -520,6 +522,14 @@ impl AeroelasticRotor {
     pub fn radius_m(&self) -> f64 {
         self.radius_m
     }
+}
+
+/// The inflow model chosen from the rotor file, before the start builds its state.
+enum InflowChoice {
+    /// Finite-state inflow with its parameters.
+    Finite(InflowParams),
+    /// The free wake, stepped every `every` rotor steps.
+    Wake { every: usize },
 }
 
 /// Start: steady-spin statics in vacuo at the strokes `servo_m` (continuation in
