@@ -13,5 +13,6 @@ pub fn verify_cases() -> Vec<Case> {
     v.extend(crate::control::verify::cases());
     v.extend(crate::aero::wake::verify::cases());
     v.extend(crate::structure::verify::cases());
+    v.extend(crate::rotor::verify::cases());
     v
 }

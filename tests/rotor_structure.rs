@@ -332,3 +332,35 @@ fn the_tilted_swashplate_turns_at_the_hubs_rate() {
         "plate spin {lo}..{hi} vs Omega {om}"
     );
 }
+
+/// The embedded UH-60A's fan plot at 100 % N_R matches Bowen-Davies's published one, curve by
+/// curve and family by family (lag1 within 0.02/rev, flap1 and flap2 within 2 %, the modes near
+/// 5/rev and flap4 within 5 %), and no mode below 8/rev is there that the published plot lacks.
+#[test]
+fn uh60a_fan_plot_matches_the_published_one() {
+    let checks = hhc::rotor::verify::fan_checks().unwrap();
+    assert_eq!(checks.len(), 7);
+    for c in &checks {
+        assert!(
+            c.pass(),
+            "{}: published {} computed {}",
+            c.quantity,
+            c.reference,
+            c.computed
+        );
+    }
+    let m = uh60a();
+    let f = hhc::rotor::fan::fan(&m, &[0.0, 0.25, 0.5, 0.75, 0.9, 1.0], 12, |_, _| {}).unwrap();
+    let mut below_8: Vec<String> = f
+        .rows(m.omega_rad_s)
+        .into_iter()
+        .filter(|r| r.speed_ratio == 1.0 && r.per_rev < 8.0)
+        .map(|r| r.label)
+        .collect();
+    below_8.sort();
+    assert_eq!(
+        below_8,
+        ["flap1", "flap2", "flap3", "flap4", "lag1", "lag2", "torsion1"],
+        "modes below 8/rev at 100 % N_R"
+    );
+}

@@ -21,9 +21,10 @@ pub const LBF_PER_FT_TO_N_PER_M: f64 = 4.448_221_615_260_5 / 0.3048;
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct BladeStructure {
-    /// Sectional table: `"uh60a"`, the embedded `data/uh60a_blade_sections.csv` (mass, flap and
-    /// lag EI, GJ, torsional inertia by radius from the rotor centre; elastic axis, c.g. and
-    /// tension centre on the feathering axis, as the table gives no offsets).
+    /// Sectional table: `"uh60a"`, the embedded `data/uh60a_blade_yeo.csv` (Yeo's properties:
+    /// mass, flap and lag EI, GJ, torsional inertia and chordwise c.g. offset by radius from the
+    /// rotor centre; the elastic axis on the feathering axis at the quarter chord), or
+    /// `"uh60a-davis"`, `data/uh60a_blade_sections.csv` (Davis, NASA CR-166155, no offsets).
     pub sections: String,
     /// Axial stiffness EA (N), not in the table: 1e9 N, an assumed value stiff enough that the
     /// axial modes sit far above the range of interest (above 60/rev).
@@ -387,10 +388,18 @@ impl Parts<'_> {
         hinge_offset_m: f64,
     ) -> Result<(), InputError> {
         let b = self.blade;
-        if b.sections != "uh60a" {
+        if crate::structure::BladeTable::by_name(&b.sections).is_none() {
+            let known: Vec<&str> = crate::structure::BladeTable::ALL
+                .iter()
+                .map(|(n, _)| *n)
+                .collect();
             return bad(
                 "blade_structure.sections",
-                format!("'{}' is not a known table (uh60a)", b.sections),
+                format!(
+                    "'{}' is not a known table ({})",
+                    b.sections,
+                    known.join(", ")
+                ),
             );
         }
         positive("blade_structure.ea_n", b.ea_n)?;

@@ -230,7 +230,13 @@ fn damper_law(d: &LagDamper) -> Result<DamperLaw, RotorError> {
 
 fn section_table(p: &Parts) -> Result<SectionTable, RotorError> {
     let b = p.blade;
-    let mut t = SectionTable::uh60a(b.ea_n, b.ga_n)?;
+    let table = crate::structure::BladeTable::by_name(&b.sections).ok_or_else(|| {
+        RotorError::Input(InputError(format!(
+            "blade_structure.sections: '{}' is not a known table",
+            b.sections
+        )))
+    })?;
+    let mut t = SectionTable::embedded(table, b.ea_n, b.ga_n)?;
     for s in &mut t.sections {
         for i in 3..6 {
             s.stiffness[(i, i)] *= b.stiffness_scale;

@@ -67,8 +67,11 @@ pub fn family(md: &Mode) -> &'static str {
     }
 }
 
-/// Names of the branches from the modes at speed index `nominal`: each family numbered by
-/// frequency (`flap1` the lowest flap-family mode, ...).
+/// Names of the branches, numbered within each family by frequency at speed index `nominal`
+/// (`flap1` the lowest flap-family branch, ...). A branch's family is that of its purest mode
+/// over the speeds (the largest single kinetic-energy share): near a veering the modes at the
+/// nominal speed can share flap, lag and torsion almost equally (the UH-60A's three modes near
+/// 5/rev), and the branch keeps the name its uncoupled shape has.
 pub fn branch_labels(steps: &[Vec<Mode>], branches: &[Vec<usize>], nominal: usize) -> Vec<String> {
     let n_br = branches
         .iter()
@@ -76,13 +79,22 @@ pub fn branch_labels(steps: &[Vec<Mode>], branches: &[Vec<usize>], nominal: usiz
         .copied()
         .max()
         .map_or(0, |m| m + 1);
+    let mut purest: Vec<Option<(f64, &'static str)>> = vec![None; n_br];
+    for (modes, ids) in steps.iter().zip(branches) {
+        for (md, &b) in modes.iter().zip(ids) {
+            let share = md.fractions.iter().copied().fold(0.0, f64::max);
+            if purest[b].is_none_or(|(p, _)| share > p) {
+                purest[b] = Some((share, family(md)));
+            }
+        }
+    }
     let mut labels = vec!["-".to_string(); n_br];
     let mut count = std::collections::HashMap::new();
     if let (Some(modes), Some(ids)) = (steps.get(nominal), branches.get(nominal)) {
         let mut order: Vec<usize> = (0..modes.len()).collect();
         order.sort_by(|&a, &b| modes[a].frequency_hz.total_cmp(&modes[b].frequency_hz));
         for k in order {
-            let f = family(&modes[k]);
+            let f = purest[ids[k]].map_or_else(|| family(&modes[k]), |(_, f)| f);
             let c = count.entry(f).or_insert(0);
             *c += 1;
             labels[ids[k]] = format!("{f}{c}");

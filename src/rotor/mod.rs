@@ -18,6 +18,7 @@
 //!   their CSV outputs; [`history`]: marches under commanded servo strokes.
 //! - [`harmonics`]: the recursive Fourier filter (N/rev harmonics over the last revolution).
 //! - [`trim`]: the trim autopilot on the servo strokes (perturbation Jacobian, damped Newton).
+//! - [`verify`]: the rotor's `hhc verify` cases (the UH-60A fan plot against the published one).
 
 pub mod aeroelastic;
 pub mod build;
@@ -31,6 +32,7 @@ pub mod start;
 pub mod study;
 pub mod swashplate;
 pub mod trim;
+pub mod verify;
 pub mod wake_inflow;
 
 pub use build::{BladeHandles, IsolatedBlade, RotorStructure};

@@ -61,7 +61,7 @@ pub mod verify;
 
 use nalgebra::SVector;
 
-pub use beam::{Beam, BeamBuilder, Section, SectionTable};
+pub use beam::{Beam, BeamBuilder, BladeTable, Section, SectionTable};
 pub use forces::{DamperLaw, Force, TimeFn};
 pub use handle::{BeamId, BodyId, ForceId, JointId, NodeId};
 pub use joints::{Joint, JointKind};

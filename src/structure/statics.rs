@@ -71,8 +71,48 @@ pub(crate) fn spin_tangent(o: &ElemOut, spin: Option<Vector3<f64>>) -> DMatrix<f
     k
 }
 
+/// The largest Newton increment of [`solve_static`] (rad, or m per length scale).
+const MAX_STEP: f64 = 0.25;
+
 /// Solve for static (or steady-spin) equilibrium; returns the total Newton iterations.
+///
+/// A steady spin of beams whose sections carry a c.g. offset is solved in two stages: first with
+/// the offsets' inertia coupling removed, then with it, from that equilibrium. From the unstressed
+/// shape the tangent lacks the centrifugal tension's stiffness, so a hinge that only the tension
+/// holds (the lag hinge) looks nearly free, or unstable, to the first iterates, and the small
+/// moment of a chordwise c.g. offset would throw it by radians; from the first stage's tensioned
+/// shape the same moment moves it by what it really does.
 pub fn solve_static(sys: &mut System, opt: &StaticOptions) -> Result<usize, StructureError> {
+    let spinning = opt.spin.is_some_and(|w| w.norm() > 0.0);
+    let saved: Vec<_> = sys.beams.iter().map(|b| b.mass_matrices()).collect();
+    let offset = saved
+        .iter()
+        .flatten()
+        .any(|m| m.fixed_view::<3, 3>(3, 0).iter().any(|v| *v != 0.0));
+    if !(spinning && offset) {
+        return solve_static_at(sys, opt);
+    }
+    for (b, ms) in sys.beams.iter_mut().zip(&saved) {
+        let centred: Vec<_> = ms
+            .iter()
+            .map(|m| {
+                let mut c = *m;
+                c.fixed_view_mut::<3, 3>(3, 0).fill(0.0);
+                c.fixed_view_mut::<3, 3>(0, 3).fill(0.0);
+                c
+            })
+            .collect();
+        b.set_mass_matrices(&centred);
+    }
+    let first = solve_static_at(sys, opt);
+    for (b, ms) in sys.beams.iter_mut().zip(&saved) {
+        b.set_mass_matrices(ms);
+    }
+    Ok(first? + solve_static_at(sys, opt)?)
+}
+
+/// [`solve_static`] from the current state, as the model is.
+fn solve_static_at(sys: &mut System, opt: &StaticOptions) -> Result<usize, StructureError> {
     if opt.load_steps == 0 {
         return Err(StructureError::Invalid(
             "statics: load_steps must be >= 1".into(),
@@ -137,13 +177,7 @@ pub fn solve_static(sys: &mut System, opt: &StaticOptions) -> Result<usize, Stru
                 break;
             }
             let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
-            let dx = tr.solve(&rhs)?;
-            sys.apply_increment(&dx[..6 * nn]);
-            for (k, l) in sys.state.lambda.iter_mut().enumerate() {
-                *l += s * dx[6 * nn + k];
-            }
-            sys.apply_modal_increment(&dx[base..]);
-            total += 1;
+            let mut dx = tr.solve(&rhs)?;
             let mut corr: f64 = 0.0;
             for d in &dx[base..] {
                 corr = corr.max(d.abs() / lscale);
@@ -154,6 +188,18 @@ pub fn solve_static(sys: &mut System, opt: &StaticOptions) -> Result<usize, Stru
                     corr = corr.max(if c < 3 { v / lscale } else { v });
                 }
             }
+            // Damped Newton: an increment larger than MAX_STEP (rad, or m per length scale) is
+            // cut to it, so that a poor first tangent cannot throw the iterate by radians.
+            if corr.is_finite() && corr > MAX_STEP {
+                let f = MAX_STEP / corr;
+                dx.iter_mut().for_each(|d| *d *= f);
+            }
+            sys.apply_increment(&dx[..6 * nn]);
+            for (k, l) in sys.state.lambda.iter_mut().enumerate() {
+                *l += s * dx[6 * nn + k];
+            }
+            sys.apply_modal_increment(&dx[base..]);
+            total += 1;
             last = (r.iter().fold(0.0f64, |m, v| m.max(v.abs())), corr);
             if !corr.is_finite() {
                 break;

@@ -35,7 +35,7 @@
 pub mod lagrange;
 pub mod section;
 
-pub use section::{Interp, Section, SectionTable};
+pub use section::{BladeTable, Interp, Section, SectionTable};
 
 use super::contrib::ElemOut;
 use super::rigid::inertia;
@@ -344,6 +344,23 @@ impl Beam {
     /// The tip (last) node.
     pub fn tip(&self) -> NodeId {
         *self.nodes.last().expect("a beam has nodes")
+    }
+
+    /// The section mass matrices at the inertia points, element by element.
+    pub(crate) fn mass_matrices(&self) -> Vec<Matrix6<f64>> {
+        self.elements
+            .iter()
+            .flat_map(|e| e.mpts.iter().map(|mp| mp.mass))
+            .collect()
+    }
+
+    /// Replace the section mass matrices at the inertia points (as [`Beam::mass_matrices`]
+    /// orders them).
+    pub(crate) fn set_mass_matrices(&mut self, m: &[Matrix6<f64>]) {
+        let points = self.elements.iter_mut().flat_map(|e| e.mpts.iter_mut());
+        for (mp, m) in points.zip(m) {
+            mp.mass = *m;
+        }
     }
 
     /// Update the Gauss-point histories with a global increment (6 per node).

@@ -192,20 +192,30 @@ impl SectionTable {
         }
     }
 
-    /// The UH-60A blade table embedded from `data/uh60a_blade_sections.csv` (r in m from the hub
-    /// centre; mass, flap and lag EI, GJ, torsional inertia per segment), piecewise constant. The
-    /// source gives no axial, shear or flap/lag section inertia: they are `ea` (N), `ga` (N), and
-    /// the torsional (polar) inertia `ip` is split as a thin section's: `J_33 = ip / (1 + r)`
-    /// about the flap axis 3 (the chordwise spread of the mass, `int x2^2 dm`) and
-    /// `J_22 = r ip / (1 + r)` about the chordwise axis 2 (its spread through the thickness),
-    /// `r` = [`UH60A_THICKNESS_INERTIA_RATIO`]. The difference `J_33 - J_22` is the propeller
-    /// moment's: the centrifugal twisting moment `-Omega^2 (J_33 - J_22) sin(theta) cos(theta)`
-    /// per length that pulls a pitched section towards the rotor plane, stiffens torsion by about
-    /// `Omega^2` and is the largest steady part of a real pitch-link load. Segments with zero stiffness
-    /// (the root fitting, the tip cap) take the nearest positive value of that column (inboard
-    /// first).
+    /// The embedded UH-60A blade, the rotor's default ([`BladeTable::Uh60a`]): Yeo's properties
+    /// (`data/uh60a_blade_yeo.csv`) with their chordwise c.g. offsets; see [`Self::embedded`].
     pub fn uh60a(ea: f64, ga: f64) -> Result<Self, StructureError> {
-        let text = include_str!("../../../data/uh60a_blade_sections.csv");
+        Self::embedded(BladeTable::Uh60a, ea, ga)
+    }
+
+    /// An embedded UH-60A blade table (r in m from the hub centre; mass, flap and lag EI, GJ,
+    /// torsional inertia per segment, and where the table has it the chordwise c.g. offset from
+    /// the elastic axis), piecewise constant. The elastic axis is the beam's reference line (the
+    /// quarter chord, where the aerodynamic loads act): the table's shear and tension centres lie
+    /// on it. The sources give no axial, shear or flap/lag section inertia: they are `ea` (N),
+    /// `ga` (N), and the torsional (polar) inertia `ip` about the c.g. is split as a thin
+    /// section's: `J_33 = ip / (1 + r)` about the flap axis 3 (the chordwise spread of the mass,
+    /// `int x2^2 dm`) and `J_22 = r ip / (1 + r)` about the chordwise axis 2 (its spread through
+    /// the thickness), `r` = [`UH60A_THICKNESS_INERTIA_RATIO`]. The difference `J_33 - J_22` is
+    /// the propeller moment's: the centrifugal twisting moment `-Omega^2 (J_33 - J_22) sin(theta)
+    /// cos(theta)` per length that pulls a pitched section towards the rotor plane, stiffens
+    /// torsion by about `Omega^2` and is the largest steady part of a real pitch-link load. A c.g.
+    /// offset `x_cg` (axis 2, positive toward the leading edge) enters the mass matrix about the
+    /// reference line ([`Section::mass_matrix`]): it couples flap bending and torsion. Segments
+    /// with zero stiffness (the root fitting, the tip cap) take the nearest positive value of that
+    /// column (inboard first).
+    pub fn embedded(table: BladeTable, ea: f64, ga: f64) -> Result<Self, StructureError> {
+        let (text, label) = table.csv();
         let cols = [
             "r_start_m",
             "r_end_m",
@@ -215,12 +225,18 @@ impl SectionTable {
             "gj_n_m2",
             "torsional_inertia_kg_m",
         ];
-        let t = crate::io::read_csv_numeric_from(
-            text.as_bytes(),
-            "data/uh60a_blade_sections.csv",
-            &cols,
-        )
-        .map_err(|e| StructureError::Invalid(e.0))?;
+        let t = crate::io::read_csv_numeric_from(text.as_bytes(), label, &cols)
+            .map_err(|e| StructureError::Invalid(e.0))?;
+        let cg = if text
+            .lines()
+            .any(|l| l.starts_with("r_start_m") && l.contains("cg_offset_m"))
+        {
+            let c = crate::io::read_csv_numeric_from(text.as_bytes(), label, &["cg_offset_m"])
+                .map_err(|e| StructureError::Invalid(e.0))?;
+            c.columns[0].clone()
+        } else {
+            vec![0.0; t.rows()]
+        };
         let n = t.rows();
         // nearest segment with a positive value (inboard first)
         let nearest_pos = |c: usize, r: usize| {
@@ -234,6 +250,7 @@ impl SectionTable {
         };
         let mut st = Vec::with_capacity(n);
         let mut secs = Vec::with_capacity(n);
+        let ratio = UH60A_THICKNESS_INERTIA_RATIO;
         for r in 0..n {
             let v = |c: usize| {
                 if t.columns[c][r] > 0.0 {
@@ -244,20 +261,56 @@ impl SectionTable {
             };
             let m = t.columns[2][r];
             let ip = t.columns[6][r];
+            let (i2, i3) = (ip * ratio / (1.0 + ratio), ip / (1.0 + ratio));
+            let mut sec = Section::uncoupled(ea, ga, ga, v(5), v(3), v(4), m, i2, i3);
+            if cg[r] != 0.0 {
+                sec.mass = Section::mass_matrix(
+                    m,
+                    &Vector3::new(0.0, cg[r], 0.0),
+                    &Matrix3::from_diagonal(&Vector3::new(i2 + i3, i2, i3)),
+                );
+            }
             st.push(t.columns[0][r]);
-            secs.push(Section::uncoupled(
-                ea,
-                ga,
-                ga,
-                v(5),
-                v(3),
-                v(4),
-                m,
-                ip * UH60A_THICKNESS_INERTIA_RATIO / (1.0 + UH60A_THICKNESS_INERTIA_RATIO),
-                ip / (1.0 + UH60A_THICKNESS_INERTIA_RATIO),
-            ));
+            secs.push(sec);
         }
         Self::new(st, secs, Interp::Step)
+    }
+}
+
+/// The embedded UH-60A blade tables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BladeTable {
+    /// `"uh60a"`: Yeo's properties as tabulated for DYMORE (TUM, 2017, in the public SONATA
+    /// repository), Davis's rows inboard of 0.818 m, with the chordwise c.g. offsets
+    /// (`data/uh60a_blade_yeo.csv`). Its fan plot is Bowen-Davies's (docs/rotor.md).
+    Uh60a,
+    /// `"uh60a-davis"`: Davis, NASA CR-166155 (a predesign study; `data/uh60a_blade_sections.csv`),
+    /// no offsets. Its outboard flap and lag EI are 1.45 times Yeo's: elastic modes 10-20 % above
+    /// the published fan plot.
+    Uh60aDavis,
+}
+
+impl BladeTable {
+    /// Every table with its name in rotor files.
+    pub const ALL: [(&'static str, BladeTable); 2] =
+        [("uh60a", Self::Uh60a), ("uh60a-davis", Self::Uh60aDavis)];
+
+    /// The table named `name` in a rotor file.
+    pub fn by_name(name: &str) -> Option<Self> {
+        Self::ALL.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+    }
+
+    fn csv(self) -> (&'static str, &'static str) {
+        match self {
+            Self::Uh60a => (
+                include_str!("../../../data/uh60a_blade_yeo.csv"),
+                "data/uh60a_blade_yeo.csv",
+            ),
+            Self::Uh60aDavis => (
+                include_str!("../../../data/uh60a_blade_sections.csv"),
+                "data/uh60a_blade_sections.csv",
+            ),
+        }
     }
 }
 
@@ -267,7 +320,7 @@ mod tests {
 
     #[test]
     fn uh60a_table_loads_with_the_published_values() {
-        let t = SectionTable::uh60a(1e9, 1e8).unwrap();
+        let t = SectionTable::embedded(BladeTable::Uh60aDavis, 1e9, 1e8).unwrap();
         assert_eq!(t.stations.len(), 51);
         // segment 0.3855..0.5918: m = 47.92, EI flap 368000, EI lag 371000, GJ 287000
         let s = t.at(0.5);
@@ -279,6 +332,24 @@ mod tests {
         let tip = t.at(8.1787);
         assert_eq!(tip.stiffness[(3, 3)], t.at(8.177).stiffness[(3, 3)]);
         assert!(tip.stiffness[(3, 3)] > 0.0);
+    }
+
+    #[test]
+    fn yeo_table_carries_its_cg_offsets_into_the_mass_matrix() {
+        let t = SectionTable::uh60a(1e9, 1e8).unwrap();
+        // mid-span segment 2.291..2.455 m: m 10.27 kg/m, EI 6.37e4 / 2.40e6, c.g. 20.9 mm aft
+        let s = t.at(2.4);
+        assert!((s.mass[(0, 0)] - 10.27).abs() < 0.01);
+        assert!((s.stiffness[(4, 4)] - 6.37e4).abs() < 100.0);
+        assert!((s.stiffness[(5, 5)] - 2.40e6).abs() < 1e4);
+        // the mass matrix about the reference line, [[m I, -m xi~], [m xi~, J]]: a flap
+        // acceleration (axis 3) of a section whose c.g. sits at x_cg on axis 2 carries the
+        // torsion moment (x_cg e2) x (m e3) = m x_cg e1
+        let x_cg = -0.0208788;
+        assert!((s.mass[(3, 2)] - s.mass[(0, 0)] * x_cg).abs() < 1e-3);
+        assert!((s.mass - s.mass.transpose()).norm() < 1e-12);
+        // the inboard (Davis) rows have no offset
+        assert_eq!(t.at(0.5).mass[(3, 2)], 0.0);
     }
 
     #[test]

@@ -176,11 +176,13 @@ impl ForceType {
 impl SectionSource {
     fn build(&self, what: &str) -> Result<SectionTable, crate::error::InputError> {
         match self {
-            &Self::Builtin {
-                table: BuiltinTable::Uh60a,
-                ea_n,
-                ga_n,
-            } => SectionTable::uh60a(ea_n, ga_n).map_err(|e| err(format!("{what}: {e}"))),
+            &Self::Builtin { table, ea_n, ga_n } => {
+                let t = match table {
+                    BuiltinTable::Uh60a => crate::structure::BladeTable::Uh60a,
+                    BuiltinTable::Uh60aDavis => crate::structure::BladeTable::Uh60aDavis,
+                };
+                SectionTable::embedded(t, ea_n, ga_n).map_err(|e| err(format!("{what}: {e}")))
+            }
             Self::Rows { interp, rows } => {
                 let mut st = Vec::new();
                 let mut secs = Vec::new();

@@ -202,9 +202,12 @@ pub enum InterpSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BuiltinTable {
-    /// The UH-60A blade (`data/uh60a_blade_sections.csv`; mass, flap/lag EI, GJ and torsional
-    /// inertia by radius, piecewise constant), with the given axial and shear stiffness.
+    /// The UH-60A blade after Yeo (`data/uh60a_blade_yeo.csv`; mass, flap/lag EI, GJ, torsional
+    /// inertia and chordwise c.g. offset by radius, piecewise constant), with the given axial and
+    /// shear stiffness.
     Uh60a,
+    /// The UH-60A blade after Davis (`data/uh60a_blade_sections.csv`, no offsets).
+    Uh60aDavis,
 }
 
 /// `[[section_table]]` as written; [`SectionTableSpec`] checks which fields go together.
