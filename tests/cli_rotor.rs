@@ -10,6 +10,9 @@ const UH60A: &str = include_str!("../data/uh60a.toml");
 /// At the nominal speed the elastic UH-60A blade's flap1 (the hinge mode) is within 0.5 % of the
 /// table's rigid-blade nu_beta = 1.0353/rev (the elastic blade's flap bending lowers it a little);
 /// lag1 below 0.30/rev (rigid 0.268, raised by the damper-free elastic coupling only slightly).
+/// The fan runs from rest to the nominal speed in 0.1 steps: near 5/rev the nominal-speed modes
+/// share flap, lag and torsion, and a branch followed through the veering takes the family of its
+/// purest shape.
 #[test]
 fn fan_of_uh60a_names_the_branches() {
     let d = tempfile::tempdir().unwrap();
@@ -18,14 +21,21 @@ fn fan_of_uh60a_names_the_branches() {
         "rotor",
         "fan",
         "--ratios",
-        "1:1:1",
+        "0:1:0.1",
         "--modes",
         "8",
         "--out",
         &out.to_string_lossy(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = std::fs::read_to_string(out.join("fan.csv")).unwrap();
+    let all = std::fs::read_to_string(out.join("fan.csv")).unwrap();
+    let mut text = String::new();
+    for (k, l) in all.lines().enumerate() {
+        if k == 0 || l.starts_with("1.000000,") {
+            text.push_str(l);
+            text.push('\n');
+        }
+    }
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),

@@ -4,8 +4,11 @@
 //!   their start; the hinge lag damping does no work when the lag rate is zero);
 //! - step size: the settled hover thrust at 4 deg and 2 deg azimuth steps agrees.
 //!
-//! A coarse UH-60A (3 elements of order 4 per blade, uniform momentum inflow) keeps the test
-//! within seconds; the physics tested does not depend on the resolution.
+//! A coarse UH-60A (4 elements of order 4 per blade, uniform momentum inflow) keeps the test
+//! within seconds; the physics tested does not depend on the resolution. (With Yeo's blade and
+//! its c.g. offsets the spin-up statics of a 3-element blade stall: docs/rotor.md.) The tests
+//! whose subject is not the lag dynamics settle the start with the hinge lag damping the
+//! embedded model carried until 2026-12-24 ([`SETTLING_LAG_DAMPING`]).
 
 mod common;
 
@@ -16,9 +19,15 @@ use hhc::rotor::run::Revolution;
 use hhc::rotor::study::{cold_start_servo, flight_of};
 use std::f64::consts::PI;
 
+/// Hinge lag damping (N m s/rad, 32 % of critical) that settles the start's lag swing within a
+/// few revolutions; the lag damper alone (about 5 %) needs about 25. It does no work once the lag
+/// rate is periodic and small, and it changes neither the energy balance nor the symmetry.
+const SETTLING_LAG_DAMPING: f64 = 1.0e4;
+
 fn coarse() -> RotorModel {
     let mut m = RotorModel::load("uh60a").unwrap();
-    m.blade_structure.as_mut().unwrap().elements = 3;
+    m.blade_structure.as_mut().unwrap().elements = 4;
+    m.hinges.lag_damping_n_m_s_per_rad = SETTLING_LAG_DAMPING;
     m.aero.inflow = hhc::model::rotor::InflowModel::Uniform;
     // the static tables: the figures quoted here were measured with them (the embedded model's
     // ONERA-EDLIN came later), and what is tested does not depend on the sections' model
@@ -235,6 +244,7 @@ fn c8513_run_with(
     use hhc::rotor::swashplate::SwashplateKinematics;
     let mut m = RotorModel::load("uh60a").unwrap();
     m.blade_structure.as_mut().unwrap().elements = elements;
+    m.hinges.lag_damping_n_m_s_per_rad = SETTLING_LAG_DAMPING;
     m.aero.dynamic_stall = dynamic_stall;
     let c = Condition::load("c8513").unwrap();
     let kin = SwashplateKinematics::from_model(&m).unwrap();

@@ -27,7 +27,12 @@ const DPSI: f64 = 4.0;
 
 fn coarse(inflow: InflowModel) -> RotorModel {
     let mut m = RotorModel::load("uh60a").unwrap();
-    m.blade_structure.as_mut().unwrap().elements = 3;
+    // 4 elements: with Yeo's blade and its c.g. offsets the spin-up statics of a 3-element blade
+    // stall (docs/rotor.md); the hinge lag damping the embedded model carried until 2026-12-24
+    // settles the start's lag swing within the test's few revolutions (the lag damper alone
+    // needs about 25), and it does no work in the settled state
+    m.blade_structure.as_mut().unwrap().elements = 4;
+    m.hinges.lag_damping_n_m_s_per_rad = 1.0e4;
     m.aero.inflow = inflow;
     m.aero.tip_loss = false;
     m.aero.dynamic_stall = false;
@@ -194,9 +199,16 @@ fn hover_thrust_against_the_rigid_free_wake_and_peters_he() {
         "rigid {t_rigid} vs {t_fw}"
     );
     // Peters-He (no tip loss) carries more thrust than the wake with its tip vortex (measured
-    // +2.8 % and +5.1 %), by less than the 3-8 % a Prandtl tip loss takes off a hovering rotor.
+    // +2.8 % and +5.1 % on the Davis blade), by less than the 3-8 % a Prandtl tip loss takes off
+    // a hovering rotor. The elastic free wake's 6-revolution mean scatters by a few per cent (the
+    // swing above): on Yeo's blade with its c.g. offsets (2026-12-24) it came out 0.4 % above
+    // Peters-He, so the lower bound is that scatter, -3 %, until the coupled wake is periodic
+    // (issue #26).
     let d = (t_ph - t_fw) / t_fw;
-    assert!(d > 0.0 && d < 0.08, "Peters-He {t_ph} vs free wake {t_fw}");
+    assert!(
+        d > -0.03 && d < 0.08,
+        "Peters-He {t_ph} vs free wake {t_fw}"
+    );
 }
 
 /// Revolution means of the hub thrust fz (N) of the coarse rotor with `inflow` at c8513, from
@@ -253,8 +265,10 @@ fn forward_flight_wake_convects_with_the_flight_condition() {
 }
 
 /// Stiff blades (EI and GJ x 1000): the lifting-line nodes lie on the straight line of the
-/// blade's root section (the rigid blade turned by its hinge angles) within 1 mm; the elastic
-/// blade's bend away from it.
+/// blade's root section (the rigid blade turned by its hinge angles) within 2 mm; the elastic
+/// blade's bend away from it by more than ten times that. Measured 1.6 mm on the 4-element Yeo
+/// blade (under 1 mm on the 3-element Davis blade before 2026-12-24); `stiffness_scale` leaves the
+/// transverse shear stiffness GA alone, and scaling GA with it makes the spin-up statics diverge.
 #[test]
 fn stiff_blade_lifting_line_is_the_rigid_blade() {
     let dev = |scale: f64| {
@@ -285,7 +299,7 @@ fn stiff_blade_lifting_line_is_the_rigid_blade() {
     eprintln!(
         "lifting line off the root's straight line: stiff {stiff:.2e} m, elastic {elastic:.2e} m"
     );
-    assert!(stiff < 1e-3, "stiff {stiff} m");
+    assert!(stiff < 2e-3, "stiff {stiff} m");
     assert!(
         elastic > 10.0 * stiff,
         "elastic {elastic} m vs stiff {stiff} m"

@@ -28,7 +28,12 @@ const BASE: [f64; 3] = [0.0, 0.0, -1.0];
 
 fn coarse() -> RotorModel {
     let mut m = RotorModel::load("uh60a").unwrap();
-    m.blade_structure.as_mut().unwrap().elements = 3;
+    // 4 elements: with Yeo's blade and its c.g. offsets the spin-up statics of a 3-element blade
+    // stall (docs/rotor.md); the hinge lag damping the embedded model carried until 2026-12-24
+    // settles the start's lag swing within the test's few revolutions (the lag damper alone
+    // needs about 25), and it does no work in the settled state
+    m.blade_structure.as_mut().unwrap().elements = 4;
+    m.hinges.lag_damping_n_m_s_per_rad = 1.0e4;
     m.aero.inflow = hhc::model::rotor::InflowModel::Uniform;
     // the static tables: the figures quoted here were measured with them (the embedded model's
     // ONERA-EDLIN came later), and what is tested does not depend on the sections' model
@@ -238,6 +243,11 @@ fn mounted_rotor_bounces_at_sqrt_k_over_total_mass() {
     let (kz, mf) = (2.5e5, 200.0);
     write_spring(d.path(), mf, 50.0, [1e10, 1e10, kz, 1e11, 1e11, 1e11]);
     let mut m = on_fuselage(coarse(), d.path());
+    // 3 elements (no march here, only the modes at rest): their Gauss points sample the
+    // piecewise-constant table's mass within 0.4 %; 4 elements miss 6 % of it (the root's
+    // 47.9 kg/m and the 3.5 kg hinge fitting fall between the points), 8 miss 2.7 % (the
+    // fitting, 2.6 mm long)
+    m.blade_structure.as_mut().unwrap().elements = 3;
     m.blade_structure.as_mut().unwrap().stiffness_scale = 1e4;
     m.hinges.flap_spring_n_m_per_rad = 1e10;
     m.hinges.lag_spring_n_m_per_rad = 1e10;
@@ -254,13 +264,13 @@ fn mounted_rotor_bounces_at_sqrt_k_over_total_mass() {
     for n in &mut rs.system.nodes {
         n.v.fill(0.0);
     }
+    let blade = common::blade_table_mass(m.hinge_offset_m, m.radius_m);
     let parts = m.shaft.hub_mass_kg
         + m.swashplate.rotating_mass_kg
         + m.swashplate.nonrotating_mass_kg
-        + 4.0 * 118.9;
-    eprintln!("rotor mass {rotor_mass:.2} kg (hub, plates, 4 x 118.9 kg blades: {parts:.1})");
-    // 3 elements integrate the piecewise-constant table's mass with their Gauss points: 2 %
-    // under the table's 118.9 kg a blade (the model's own mass is what the bounce sees)
+        + 4.0 * blade;
+    eprintln!("rotor mass {rotor_mass:.2} kg (hub, plates, 4 x {blade:.1} kg blades: {parts:.1})");
+    // the model's own mass is what the bounce sees; it is within 3 % of the parts'
     assert!((rotor_mass / parts - 1.0).abs() < 0.03);
     let lin = hhc::structure::modal::linearize(&rs.system, None);
     let modes = hhc::structure::modal::modes(&rs.system, &lin, 3, None).unwrap();

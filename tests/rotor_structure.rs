@@ -56,12 +56,15 @@ fn stiff_blade_flap_and_lag_match_the_rigid_blade_frequencies() {
 
 /// torsion1 at the nominal speed for the pitch-link stiffnesses of the thesis's Fig. 2.4: it
 /// must rise with K_pl (the pitch link is the root spring of the blade's torsion), while flap1
-/// (a hinge mode that does not bend the link) stays put.
+/// (a hinge mode that does not bend the link) stays put. On Davis's table (no c.g. offsets): with
+/// Yeo's offsets torsion1 is one of three coupled modes near 5/rev, and which carries the name
+/// depends on how finely the fan follows the veering.
 #[test]
 fn torsion1_rises_with_the_pitch_link_stiffness() {
     let mut out = Vec::new();
     for k in [62_631.0, 225_000.0, 4_500_000.0] {
         let mut m = uh60a();
+        m.blade_structure.as_mut().unwrap().sections = "uh60a-davis".into();
         m.pitch_link.stiffness_lb_per_ft = k;
         let f = fan::fan(&m, &[1.0], 10, |_, _| {}).unwrap();
         let t = f.per_rev_of("torsion1", 1.0).unwrap();
@@ -80,9 +83,13 @@ fn torsion1_rises_with_the_pitch_link_stiffness() {
 /// standing (in units of the nominal speed) and 5.0848/rev at the nominal speed, a rise of
 /// 0.925 Omega^2 in the frequency squared, 94 % of the sections' value. An equal split of the
 /// inertia between the two axes (the model before 2026-12-22) cancels the term and gave -0.03.
+/// Measured on Davis's table (`uh60a-davis`), whose sections have no c.g. offset: with Yeo's
+/// offsets torsion1 is one of three coupled modes near 5/rev and its rise is not the sections'
+/// propeller moment alone.
 #[test]
 fn rotation_stiffens_torsion_by_the_propeller_moment() {
-    let m = uh60a();
+    let mut m = uh60a();
+    m.blade_structure.as_mut().unwrap().sections = "uh60a-davis".into();
     let f = fan::fan(&m, &[0.0, 1.0], 10, |_, _| {}).unwrap();
     let (w0, w1) = (
         f.per_rev_of("torsion1", 0.0).unwrap(),
@@ -363,4 +370,44 @@ fn uh60a_fan_plot_matches_the_published_one() {
         ["flap1", "flap2", "flap3", "flap4", "lag1", "lag2", "torsion1"],
         "modes below 8/rev at 100 % N_R"
     );
+}
+
+/// Floquet analysis of the rigid flapping blade (Lock number 12): the hover exponents are the
+/// closed form, the sum of the real parts is -gamma/8 at every advance ratio (Liouville), the
+/// frequency locks to 1/2 rev before the blade goes unstable, and in the locked range the
+/// multipliers are real and negative with the real parts split about -gamma/16.
+#[test]
+fn rigid_flap_floquet_exponents_obey_the_closed_forms() {
+    let checks = hhc::rotor::verify::rigid_flap_checks().unwrap();
+    for c in checks.iter().filter(|c| !c.is_info()) {
+        assert!(
+            c.pass(),
+            "{}: {} vs {}",
+            c.quantity,
+            c.reference,
+            c.computed
+        );
+    }
+    let info: Vec<f64> = checks
+        .iter()
+        .filter(|c| c.is_info())
+        .map(|c| c.computed)
+        .collect();
+    let (lock, unstable) = (info[0], info[1]);
+    assert!(
+        lock > 0.0 && lock < unstable && unstable < 4.0,
+        "{lock} {unstable}"
+    );
+    let mid = 0.5 * (lock + unstable);
+    let e = hhc::rotor::stability::rigid_flap_exponents(12.0, mid, 1.0, 2000);
+    for x in &e {
+        assert!(
+            x.multiplier.re < 0.0 && x.multiplier.im.abs() < 1e-12,
+            "{x:?}"
+        );
+        assert!((x.exponent.im.abs() - 0.5).abs() < 1e-12, "{x:?}");
+    }
+    let split = 0.5 * (e[0].exponent.re + e[1].exponent.re);
+    assert!((split + 12.0 / 16.0).abs() < 1e-8, "{split}");
+    assert!(e[0].exponent.re > e[1].exponent.re);
 }

@@ -139,7 +139,13 @@ fn fan_kpl_torsion_rises_with_pitch_link_stiffness() {
         .lines()
         .find(|l| l.starts_with("ratios = "))
         .expect("fan_kpl.toml sets ratios");
-    let body = body.replace(line, "ratios = [1.0]");
+    // Davis's table (no c.g. offsets): with Yeo's offsets torsion1 is one of three coupled modes
+    // near 5/rev, and which of them carries the name depends on how finely the fan follows the
+    // veering; the mechanism tested is the pitch link's root spring on an uncoupled torsion mode
+    let body = body.replace(line, "ratios = [1.0]").replace(
+        "model = \"uh60a\"",
+        "model = \"uh60a\"\n\n[set]\nblade_structure.sections = \"uh60a-davis\"",
+    );
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("fan_kpl.toml");
     std::fs::write(&file, body).unwrap();

@@ -17,6 +17,11 @@ use serde::Deserialize;
 /// Pounds-force per foot in newtons per metre (4.4482216152605 N / 0.3048 m).
 pub const LBF_PER_FT_TO_N_PER_M: f64 = 4.448_221_615_260_5 / 0.3048;
 
+/// The embedded blade tables `[blade_structure] sections` may name: Yeo's UH-60A properties with
+/// their c.g. offsets (`data/uh60a_blade_yeo.csv`) and Davis's (`data/uh60a_blade_sections.csv`);
+/// `crate::structure::BladeTable` loads them.
+pub const BLADE_TABLES: [&str; 2] = ["uh60a", "uh60a-davis"];
+
 /// Elastic blade (`[blade_structure]`).
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -388,17 +393,13 @@ impl Parts<'_> {
         hinge_offset_m: f64,
     ) -> Result<(), InputError> {
         let b = self.blade;
-        if crate::structure::BladeTable::by_name(&b.sections).is_none() {
-            let known: Vec<&str> = crate::structure::BladeTable::ALL
-                .iter()
-                .map(|(n, _)| *n)
-                .collect();
+        if !BLADE_TABLES.contains(&b.sections.as_str()) {
             return bad(
                 "blade_structure.sections",
                 format!(
                     "'{}' is not a known table ({})",
                     b.sections,
-                    known.join(", ")
+                    BLADE_TABLES.join(", ")
                 ),
             );
         }

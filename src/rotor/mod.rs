@@ -18,6 +18,8 @@
 //!   their CSV outputs; [`history`]: marches under commanded servo strokes.
 //! - [`harmonics`]: the recursive Fourier filter (N/rev harmonics over the last revolution).
 //! - [`trim`]: the trim autopilot on the servo strokes (perturbation Jacobian, damped Newton).
+//! - [`stability`]: Floquet analysis of linear periodic systems (monodromy, characteristic
+//!   exponents) and the rigid flapping blade it is verified on.
 //! - [`verify`]: the rotor's `hhc verify` cases (the UH-60A fan plot against the published one).
 
 pub mod aeroelastic;
@@ -28,6 +30,7 @@ pub mod fuselage;
 pub mod harmonics;
 pub mod history;
 pub mod run;
+pub mod stability;
 pub mod start;
 pub mod study;
 pub mod swashplate;

@@ -1,5 +1,13 @@
 //! Verification cases of the rotor (`hhc verify`): the embedded UH-60A's fan plot against the
-//! published one.
+//! published one, and the Floquet analysis on the rigid flapping blade.
+//!
+//! # Rigid flapping blade (`rigid_flap_floquet`)
+//! [`super::stability::rigid_flap_exponents`] at Lock number 12 and nu = 1/rev (the case of
+//! Peters and Hohenemser 1971): the hover exponents against the closed form
+//! `-gamma/16 +- i sqrt(1 - (gamma/16)^2)` (the imaginary part modulo 1/rev, as a monodromy over
+//! one revolution gives it: 1 - 0.6614 = 0.3386), and at mu = 0.5, 1.0, 1.5, 2.0 the sum of the two
+//! real parts against `-gamma/8` (Liouville's formula, exact for this equation); the advance
+//! ratios where the frequency locks to 1/2 rev and where the blade goes unstable are reported.
 //!
 //! # Fan plot
 //! Bowen-Davies's UH-60A fan plot (PhD dissertation, University of Maryland, 2015, as digitized in
@@ -83,12 +91,97 @@ pub fn fan_checks() -> anyhow::Result<Vec<Check>> {
     Ok(out)
 }
 
+/// RK4 steps per revolution of the Floquet checks.
+const FLOQUET_STEPS: usize = 2000;
+
+/// The first advance ratio in `[lo, hi]` where `pred(mu)` turns true: a scan in 60 steps, then
+/// bisection; NaN when it is true at `lo` or nowhere on the scan.
+fn first_crossing(lo: f64, hi: f64, pred: impl Fn(f64) -> bool) -> f64 {
+    let n = 60;
+    let at = |k: usize| lo + (hi - lo) * k as f64 / n as f64;
+    if pred(lo) {
+        return f64::NAN;
+    }
+    let Some(k) = (1..=n).find(|&k| pred(at(k))) else {
+        return f64::NAN;
+    };
+    let (mut a, mut b) = (at(k - 1), at(k));
+    for _ in 0..40 {
+        let m = 0.5 * (a + b);
+        if pred(m) {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// The rigid flapping blade's Floquet checks (module docs).
+pub fn rigid_flap_checks() -> anyhow::Result<Vec<Check>> {
+    use super::stability::rigid_flap_exponents;
+    let gamma = 12.0;
+    let mut out = Vec::new();
+    let hover = rigid_flap_exponents(gamma, 0.0, 1.0, FLOQUET_STEPS);
+    let (re, im) = (-gamma / 16.0, (1.0 - (gamma / 16.0f64).powi(2)).sqrt());
+    out.push(Check::new(
+        "hover: Re s (per rev)",
+        re,
+        hover[0].exponent.re,
+        1e-8,
+    ));
+    out.push(Check::new(
+        "hover: |Im s| modulo 1/rev (per rev)",
+        1.0 - im,
+        hover[0].exponent.im.abs(),
+        1e-8,
+    ));
+    for mu in [0.5, 1.0, 1.5, 2.0] {
+        let e = rigid_flap_exponents(gamma, mu, 1.0, FLOQUET_STEPS);
+        let sum: f64 = e.iter().map(|x| x.exponent.re).sum();
+        out.push(Check::new(
+            format!("mu {mu}: Re s1 + Re s2 (per rev)"),
+            -gamma / 8.0,
+            sum,
+            1e-8,
+        ));
+    }
+    let locked = |mu: f64| {
+        rigid_flap_exponents(gamma, mu, 1.0, FLOQUET_STEPS)
+            .iter()
+            .all(|x| x.multiplier.re < 0.0 && x.multiplier.im.abs() < 1e-12)
+    };
+    let unstable = |mu: f64| {
+        rigid_flap_exponents(gamma, mu, 1.0, FLOQUET_STEPS)[0]
+            .exponent
+            .re
+            > 0.0
+    };
+    out.push(Check::info(
+        "advance ratio where the frequency locks to 1/2 rev",
+        first_crossing(0.0, 3.0, locked),
+    ));
+    out.push(Check::info(
+        "advance ratio of the flapping instability",
+        first_crossing(0.0, 4.0, unstable),
+    ));
+    Ok(out)
+}
+
 /// The rotor's verification cases.
 pub fn cases() -> Vec<Case> {
-    vec![Case {
-        name: "uh60a_fan_plot",
-        description: "embedded UH-60A fan plot at 100 % N_R against Bowen-Davies (2015, digitized): lag1 within 0.02/rev, flap1-2 within 2 %, flap3, lag2, torsion1, flap4 within 5 %",
-        fast: true,
-        run: fan_checks,
-    }]
+    vec![
+        Case {
+            name: "uh60a_fan_plot",
+            description: "embedded UH-60A fan plot at 100 % N_R against Bowen-Davies (2015, digitized): lag1 within 0.02/rev, flap1-2 within 2 %, flap3, lag2, torsion1, flap4 within 5 %",
+            fast: true,
+            run: fan_checks,
+        },
+        Case {
+            name: "rigid_flap_floquet",
+            description: "rigid flapping blade in forward flight, Lock number 12 (Peters & Hohenemser 1971): Floquet exponents in hover (closed form) and their sum against -gamma/8 at mu 0.5-2 (Liouville)",
+            fast: true,
+            run: rigid_flap_checks,
+        },
+    ]
 }

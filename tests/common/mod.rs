@@ -77,6 +77,26 @@ pub fn wake_opts(trailers: usize, revs: f64, dpsi_deg: f64) -> hhc::model::rotor
     }
 }
 
+/// Mass `int m dr` (kg) of the embedded UH-60A section table between the radii `e` and
+/// `radius_m` (m), the piecewise-constant table integrated exactly.
+pub fn blade_table_mass(e: f64, radius_m: f64) -> f64 {
+    let t = hhc::structure::SectionTable::uh60a(1e9, 1e8).unwrap();
+    let mut mass = 0.0;
+    for (k, &a) in t.stations.iter().enumerate() {
+        let b = t
+            .stations
+            .get(k + 1)
+            .copied()
+            .unwrap_or(radius_m)
+            .min(radius_m);
+        let a = a.max(e);
+        if b > a {
+            mass += t.sections[k].mass[(0, 0)] * (b - a);
+        }
+    }
+    mass
+}
+
 /// First and second mass moments `(S, I) = (int m (r - e) dr, int m (r - e)^2 dr)` (kg m, kg m^2)
 /// of the UH-60A section table about a hinge at `e` (m), out to the radius `radius_m`: the
 /// piecewise-constant table integrated exactly, segment by segment (the rigid-blade reference

@@ -172,6 +172,8 @@ pub struct ControlRun {
     pub last_rev: Vec<(f64, [f64; 6])>,
     /// Revolutions run after `t = 0`.
     pub revs: usize,
+    /// Blades of the rotor (the N of the N/rev harmonics).
+    pub blades: usize,
     /// Whether the steady criterion was met (false: `revs` reached first, or no criterion).
     pub steady: bool,
 }
@@ -344,6 +346,7 @@ pub fn run_controller<R: HhcRotor>(
         baseline_rev,
         last_rev,
         revs: k_end / m,
+        blades: rotor.blades(),
         steady,
     })
 }

@@ -2,16 +2,19 @@
 //!
 //! ```text
 //! hhc_summary.csv     controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg
-//!                     (components fz, mx, my; the N/rev amplitudes in N and N m, the reduction
-//!                     in %, the largest harmonic-pair HHC amplitude of the run in deg)
+//!                     (components fz, mx, my, the controlled ones, then fx, fy, mz; the N/rev
+//!                     amplitudes in N and N m, the reduction in %, the largest harmonic-pair HHC
+//!                     amplitude of the run in deg. fz, mx, my are the controller's filtered
+//!                     outputs over the revolution before HHC and the last one; fx, fy, mz the
+//!                     N/rev Fourier coefficients of the same two recorded revolutions)
 //! hhc_inputs.csv      controller,input,u_deg,servo_harmonic,stroke_m  (final HHC inputs and the
 //!                     N/rev servo-stroke harmonics F_c, F_s, L_c, L_s, A_c, A_s)
 //! hhc_runs.csv        controller,revs,steady  (revolutions each run took; whether it met the
 //!                     steady criterion of `control` or stopped at its limit)
 //! hhc_history.csv     controller,t_s,fz_c_n,...,my_s_nm,th_c_N_deg,...,th_s_Nm1_deg,
 //!                     servo_f_m,servo_l_m,servo_a_m  (one row per sample)
-//! hhc_hub_loads.csv   controller,case,psi_deg,fz_n,mx_nm,my_nm  (case baseline | controlled:
-//!                     the revolution before HHC and the last one)
+//! hhc_hub_loads.csv   controller,case,psi_deg,fx_n,fy_n,fz_n,mx_nm,my_nm,mz_nm  (case baseline |
+//!                     controlled: the revolution before HHC and the last one)
 //! hhc_amplitudes.svg  N/rev amplitudes of fz, mx, my against time, per controller
 //! hhc_hub_loads_<controller>.svg   last-revolution hub loads, baseline vs controlled
 //! ```
@@ -28,15 +31,43 @@ use std::path::Path;
 /// Servo-stroke harmonic names, [`crate::hhc::conversion::HhcConversion`] order.
 pub const SERVO_HARMONICS: [&str; 6] = ["F_c", "F_s", "L_c", "L_s", "A_c", "A_s"];
 
-/// Per component (fz, mx, my) of run `r`: its name, the baseline and controlled N/rev amplitudes
-/// (N, N m) and the reduction (%).
-fn component_rows(r: &ControlRun) -> impl Iterator<Item = (&'static str, f64, f64, f64)> {
+/// The hub components that the controllers do not control: fx, fy, mz, with their indices in
+/// `[fx, fy, fz, mx, my, mz]`.
+const OTHER_COMPONENTS: [(&str, usize); 3] = [("fx", 0), ("fy", 1), ("mz", 5)];
+
+/// Amplitude of the `n`/rev harmonic of hub component `c` over one recorded revolution
+/// (`(psi_deg, hub)` at equal azimuth steps): `2/K |sum_k h_k exp(-i n psi_k)|`.
+fn rev_amplitude(rev: &[(f64, [f64; 6])], c: usize, n: usize) -> f64 {
+    let (mut re, mut im) = (0.0, 0.0);
+    for (psi_deg, h) in rev {
+        let a = n as f64 * psi_deg.to_radians();
+        re += h[c] * a.cos();
+        im -= h[c] * a.sin();
+    }
+    2.0 * re.hypot(im) / rev.len().max(1) as f64
+}
+
+/// Per hub component of run `r` on a rotor of `blades` blades: its name, the baseline and
+/// controlled N/rev amplitudes (N, N m) and the reduction (%): fz, mx, my (the controlled
+/// outputs), then fx, fy, mz.
+fn component_rows(
+    r: &ControlRun,
+    blades: usize,
+) -> impl Iterator<Item = (&'static str, f64, f64, f64)> + '_ {
     let (b, c, red) = (
         amplitudes(&r.baseline_y),
         amplitudes(&r.controlled_y),
         r.reduction_pct(),
     );
-    (0..3).map(move |i| (COMPONENT_NAMES[i], b[i], c[i], red[i]))
+    let controlled = (0..3).map(move |i| (COMPONENT_NAMES[i], b[i], c[i], red[i]));
+    let others = OTHER_COMPONENTS.iter().map(move |&(name, k)| {
+        let (b, c) = (
+            rev_amplitude(&r.baseline_rev, k, blades),
+            rev_amplitude(&r.last_rev, k, blades),
+        );
+        (name, b, c, 100.0 * (1.0 - c / b))
+    });
+    controlled.chain(others)
 }
 
 /// The summary table as text (one line per controller and component).
@@ -46,7 +77,7 @@ pub fn summary_table(runs: &[ControlRun]) -> String {
         "controller", "comp", "baseline_4p", "controlled_4p", "reduction%", "max_hhc_deg", "revs"
     );
     for r in runs {
-        for (comp, b, c, red) in component_rows(r) {
+        for (comp, b, c, red) in component_rows(r, r.blades) {
             s += &format!(
                 "{:<12} {:<4} {:>14.4e} {:>14.4e} {:>10.2} {:>12.4} {:>6}\n",
                 r.controller,
@@ -92,7 +123,7 @@ pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
         "controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg",
         runs,
         |w, r| {
-            for (comp, b, c, red) in component_rows(r) {
+            for (comp, b, c, red) in component_rows(r, r.blades) {
                 writeln!(
                     w,
                     "{},{comp},{b:e},{c:e},{red},{}",
@@ -160,15 +191,15 @@ pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
     write_per_run(
         dir,
         "hhc_hub_loads.csv",
-        "controller,case,psi_deg,fz_n,mx_nm,my_nm",
+        "controller,case,psi_deg,fx_n,fy_n,fz_n,mx_nm,my_nm,mz_nm",
         runs,
         |w, r| {
             for (case, rev) in [("baseline", &r.baseline_rev), ("controlled", &r.last_rev)] {
                 for (psi, h) in rev.iter() {
                     writeln!(
                         w,
-                        "{},{case},{psi},{:e},{:e},{:e}",
-                        r.controller, h[2], h[3], h[4]
+                        "{},{case},{psi},{:e},{:e},{:e},{:e},{:e},{:e}",
+                        r.controller, h[0], h[1], h[2], h[3], h[4], h[5]
                     )?;
                 }
             }

@@ -251,7 +251,7 @@ impl SectionTable {
         let mut st = Vec::with_capacity(n);
         let mut secs = Vec::with_capacity(n);
         let ratio = UH60A_THICKNESS_INERTIA_RATIO;
-        for r in 0..n {
+        for (r, &x_cg) in cg.iter().enumerate() {
             let v = |c: usize| {
                 if t.columns[c][r] > 0.0 {
                     t.columns[c][r]
@@ -263,10 +263,10 @@ impl SectionTable {
             let ip = t.columns[6][r];
             let (i2, i3) = (ip * ratio / (1.0 + ratio), ip / (1.0 + ratio));
             let mut sec = Section::uncoupled(ea, ga, ga, v(5), v(3), v(4), m, i2, i3);
-            if cg[r] != 0.0 {
+            if x_cg != 0.0 {
                 sec.mass = Section::mass_matrix(
                     m,
-                    &Vector3::new(0.0, cg[r], 0.0),
+                    &Vector3::new(0.0, x_cg, 0.0),
                     &Matrix3::from_diagonal(&Vector3::new(i2 + i3, i2, i3)),
                 );
             }
@@ -291,9 +291,11 @@ pub enum BladeTable {
 }
 
 impl BladeTable {
-    /// Every table with its name in rotor files.
-    pub const ALL: [(&'static str, BladeTable); 2] =
-        [("uh60a", Self::Uh60a), ("uh60a-davis", Self::Uh60aDavis)];
+    /// Every table with its name in rotor files ([`crate::model::parts::BLADE_TABLES`]).
+    pub const ALL: [(&'static str, BladeTable); 2] = [
+        (crate::model::parts::BLADE_TABLES[0], Self::Uh60a),
+        (crate::model::parts::BLADE_TABLES[1], Self::Uh60aDavis),
+    ];
 
     /// The table named `name` in a rotor file.
     pub fn by_name(name: &str) -> Option<Self> {
@@ -337,8 +339,9 @@ mod tests {
     #[test]
     fn yeo_table_carries_its_cg_offsets_into_the_mass_matrix() {
         let t = SectionTable::uh60a(1e9, 1e8).unwrap();
-        // mid-span segment 2.291..2.455 m: m 10.27 kg/m, EI 6.37e4 / 2.40e6, c.g. 20.9 mm aft
-        let s = t.at(2.4);
+        // mid-span segment 2.945..3.109 m (both end stations equal): m 10.27 kg/m, EI 6.37e4 /
+        // 2.40e6 N m^2, c.g. 20.9 mm aft of the elastic axis
+        let s = t.at(3.0);
         assert!((s.mass[(0, 0)] - 10.27).abs() < 0.01);
         assert!((s.stiffness[(4, 4)] - 6.37e4).abs() < 100.0);
         assert!((s.stiffness[(5, 5)] - 2.40e6).abs() < 1e4);
