@@ -170,6 +170,11 @@ pub struct ControlRun {
     pub baseline_rev: Vec<(f64, [f64; 6])>,
     /// Blade-1 azimuth (deg) and hub loads of the last revolution.
     pub last_rev: Vec<(f64, [f64; 6])>,
+    /// Per step of the baseline revolution, per blade: pitch-link and damper force (N)
+    /// ([`super::HhcRotor::blade_loads_n`]).
+    pub baseline_blade_loads: Vec<Vec<[f64; 2]>>,
+    /// The same over the last revolution.
+    pub last_blade_loads: Vec<Vec<[f64; 2]>>,
     /// Revolutions run after `t = 0`.
     pub revs: usize,
     /// Blades of the rotor (the N of the N/rev harmonics).
@@ -232,9 +237,11 @@ pub fn run_controller<R: HhcRotor>(
     let mut out = HarmonicOutputs::new(m, rotor.blades())?;
     let mut act = Actuator::new(conv, trim_m, &rotor, opts.ramp_revs * t_rev)?;
     let mut baseline_rev = Vec::with_capacity(m);
+    let mut baseline_blade_loads = Vec::with_capacity(m);
     for _ in 0..m {
         let (_, hub) = step_loop(&mut rotor, &act, &mut out)?;
         baseline_rev.push((rotor.psi_rad().to_degrees().rem_euclid(360.0), hub));
+        baseline_blade_loads.push(rotor.blade_loads_n());
     }
     let t0 = rotor.t_s();
     let baseline_y = out.y();
@@ -258,6 +265,8 @@ pub fn run_controller<R: HhcRotor>(
     let mut max_hhc: f64 = 0.0;
     let mut last_rev = Vec::with_capacity(m);
     let mut this_rev = Vec::with_capacity(m);
+    let mut last_blade_loads = Vec::with_capacity(m);
+    let mut this_blade_loads = Vec::with_capacity(m);
     let total = opts.revs * m;
     let mut strokes = act.strokes(t0);
     // the steady check: every revolution, for the T-matrix every update
@@ -273,6 +282,7 @@ pub fn run_controller<R: HhcRotor>(
         let t = rotor.t_s();
         if k > 0 && k % m == 0 {
             last_rev = std::mem::replace(&mut this_rev, Vec::with_capacity(m));
+            last_blade_loads = std::mem::replace(&mut this_blade_loads, Vec::with_capacity(m));
         }
         if k > 0 && k % check_every == 0 && opts.steady_tol > 0.0 {
             let y = out.y();
@@ -333,6 +343,7 @@ pub fn run_controller<R: HhcRotor>(
         let (s, hub) = step_loop(&mut rotor, &act, &mut out)?;
         strokes = s;
         this_rev.push((rotor.psi_rad().to_degrees().rem_euclid(360.0), hub));
+        this_blade_loads.push(rotor.blade_loads_n());
     }
     let u_final = act.target();
     Ok(ControlRun {
@@ -345,6 +356,8 @@ pub fn run_controller<R: HhcRotor>(
         samples,
         baseline_rev,
         last_rev,
+        baseline_blade_loads,
+        last_blade_loads,
         revs: k_end / m,
         blades: rotor.blades(),
         steady,

@@ -90,6 +90,13 @@ pub trait HhcRotor: Clone + Send {
     /// loads `[fx, fy, fz (N), mx, my, mz (N m)]` in frame H at the end of the step.
     fn step_with(&mut self, s_m: [f64; 3]) -> Result<[f64; 6], Self::Error>;
 
+    /// Per blade at the current state: the pitch link's axial force and the lag damper's force
+    /// along its stroke (N, tension positive; NaN for a blade without a damper). Empty for a
+    /// rotor without blade structure (the quasi-static stand-in).
+    fn blade_loads_n(&self) -> Vec<[f64; 2]> {
+        Vec::new()
+    }
+
     /// Time step (s).
     fn dt_s(&self) -> f64 {
         2.0 * std::f64::consts::PI / (self.omega_rad_s() * self.steps_per_rev() as f64)
@@ -117,6 +124,17 @@ impl HhcRotor for AeroelasticRotor {
         self.command_servos(s_m);
         self.step()?;
         Ok(self.rotor.hub_loads())
+    }
+    fn blade_loads_n(&self) -> Vec<[f64; 2]> {
+        (0..self.rotor.blades.len())
+            .map(|k| {
+                let damper = self
+                    .rotor
+                    .damper_force_and_stroke(k)
+                    .map_or(f64::NAN, |(f, _)| f);
+                [self.rotor.pitch_link_force_n(k), damper]
+            })
+            .collect()
     }
 }
 

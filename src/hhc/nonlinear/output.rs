@@ -15,6 +15,11 @@
 //!                     servo_f_m,servo_l_m,servo_a_m  (one row per sample)
 //! hhc_hub_loads.csv   controller,case,psi_deg,fx_n,fy_n,fz_n,mx_nm,my_nm,mz_nm  (case baseline |
 //!                     controlled: the revolution before HHC and the last one)
+//! hhc_blade_loads.csv controller,case,blade,load,mean_n,peak_to_peak_n,h1_n,...,h8_n  (load
+//!                     pitch_link | damper: the force of each blade's pitch link and lag damper,
+//!                     tension positive, over the baseline and the last revolution: mean, peak to
+//!                     peak and the amplitudes of harmonics 1-8 of the blade's own azimuth; written
+//!                     when the rotor has blades)
 //! hhc_amplitudes.svg  N/rev amplitudes of fz, mx, my against time, per controller
 //! hhc_hub_loads_<controller>.svg   last-revolution hub loads, baseline vs controlled
 //! ```
@@ -68,6 +73,31 @@ fn component_rows(
         (name, b, c, 100.0 * (1.0 - c / b))
     });
     controlled.chain(others)
+}
+
+/// Harmonics 1..=8 written per blade load.
+const BLADE_HARMONICS: usize = 8;
+
+/// Mean, peak to peak and the amplitudes of harmonics `1..=BLADE_HARMONICS` of a signal sampled
+/// at equal steps over one revolution (the harmonics of the revolution's own azimuth).
+fn revolution_stats(x: &[f64]) -> (f64, f64, [f64; BLADE_HARMONICS]) {
+    let n = x.len().max(1) as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    let h = std::array::from_fn(|j| {
+        let (mut re, mut im) = (0.0, 0.0);
+        for (k, v) in x.iter().enumerate() {
+            let a = 2.0 * std::f64::consts::PI * (j + 1) as f64 * k as f64 / n;
+            re += v * a.cos();
+            im -= v * a.sin();
+        }
+        2.0 * re.hypot(im) / n
+    });
+    (mean, hi - lo, h)
 }
 
 /// The summary table as text (one line per controller and component).
@@ -206,6 +236,37 @@ pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
             Ok(())
         },
     )?;
+    if runs
+        .iter()
+        .any(|r| r.baseline_blade_loads.iter().any(|b| !b.is_empty()))
+    {
+        let mut head = String::from("controller,case,blade,load,mean_n,peak_to_peak_n");
+        for j in 1..=BLADE_HARMONICS {
+            head += &format!(",h{j}_n");
+        }
+        write_per_run(dir, "hhc_blade_loads.csv", &head, runs, |w, r| {
+            let cases = [
+                ("baseline", &r.baseline_blade_loads),
+                ("controlled", &r.last_blade_loads),
+            ];
+            for (case, rev) in cases {
+                let blades = rev.first().map_or(0, Vec::len);
+                for b in 0..blades {
+                    for (l, load) in ["pitch_link", "damper"].iter().enumerate() {
+                        let x: Vec<f64> = rev.iter().map(|s| s[b][l]).collect();
+                        let (mean, p2p, h) = revolution_stats(&x);
+                        let mut line =
+                            format!("{},{case},{},{load},{mean:e},{p2p:e}", r.controller, b + 1);
+                        for v in h {
+                            line += &format!(",{v:e}");
+                        }
+                        writeln!(w, "{line}")?;
+                    }
+                }
+            }
+            Ok(())
+        })?;
+    }
     write_plots(dir, runs)
 }
 
