@@ -59,7 +59,11 @@ fn fan_of_uh60a_names_the_branches() {
     for l in ["flap2", "torsion1"] {
         per_rev(l);
     }
-    assert!(out.join("fan.svg").exists());
+    // the published UH-60A fan plot drawn over the branches: 20 points as open circles plus the
+    // legend's
+    let svg = std::fs::read_to_string(out.join("fan.svg")).unwrap();
+    assert_eq!(svg.matches("<circle").count(), 21, "{svg}");
+    assert!(svg.contains("published (Bowen-Davies 2015)"));
 }
 
 /// Each bad value exits 2 with its table and key in the message and leaves no output folder.

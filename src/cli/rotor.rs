@@ -128,7 +128,9 @@ fn run_fan(a: FanArgs) -> anyhow::Result<i32> {
     let path = a.out.join("fan.csv");
     fan.write_csv(&path, m.omega_rad_s)?;
     let plot = a.out.join("fan.svg");
-    hhc::report::rotor::write_fan_plot(&plot, &fan)?;
+    let published = hhc::rotor::verify::published_fan_for(&m)?;
+    let published = published.as_deref().map(|p| (p, m.omega_rad_s));
+    hhc::report::rotor::write_fan_plot(&plot, &fan, published)?;
     eprintln!(
         "{} speeds, K_pl = {} lbf/ft: {} ({})",
         ratios.len(),

@@ -51,11 +51,13 @@ pub fn stall_loop_panels(
                 label: "ONERA-EDLIN".into(),
                 points: last.iter().map(|p| (p.alpha_deg, f(&p.c))).collect(),
                 dashed: false,
+                markers: false,
             },
             Series {
                 label: "static table".into(),
                 points: stat.iter().map(|(a, c)| (*a, f(c))).collect(),
                 dashed: true,
+                markers: false,
             },
         ],
     };
@@ -98,6 +100,7 @@ fn spanwise(records: &[(f64, f64, f64)]) -> Vec<Series> {
                 ),
                 points,
                 dashed: false,
+                markers: false,
             })
         })
         .collect()
@@ -120,6 +123,7 @@ pub fn rotor_panels(run: &RotorRun) -> Vec<Panel> {
                 label: "C_T".into(),
                 points: run.history.iter().map(|h| (h.0 as f64, h.1)).collect(),
                 dashed: false,
+                markers: false,
             }],
         },
         Panel {

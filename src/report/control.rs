@@ -19,6 +19,7 @@ pub fn hsv_panel(hsv: &[f64], order: Option<usize>) -> Panel {
         label: "log10 sigma_i".into(),
         points: points.clone(),
         dashed: false,
+        markers: false,
     }];
     if let Some(r) = order {
         let (lo, hi) = points
@@ -32,6 +33,7 @@ pub fn hsv_panel(hsv: &[f64], order: Option<usize>) -> Panel {
                 label: format!("kept: {r} states"),
                 points: vec![(x, lo), (x, hi)],
                 dashed: true,
+                markers: false,
             });
         }
     }

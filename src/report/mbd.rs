@@ -53,6 +53,7 @@ pub fn fan_panel(lines: &[(String, Vec<(f64, f64)>)]) -> Panel {
             label: label.clone(),
             points: points.clone(),
             dashed: false,
+            markers: false,
         })
         .collect();
     if x_max > 0.0 {
@@ -62,6 +63,7 @@ pub fn fan_panel(lines: &[(String, Vec<(f64, f64)>)]) -> Panel {
                 label: format!("{n}/rev"),
                 points: vec![(x_min, n as f64 * x_min), (x_max, n as f64 * x_max)],
                 dashed: true,
+                markers: false,
             });
         }
     }
@@ -103,6 +105,7 @@ pub fn history_panels(
                 label: (*l).into(),
                 points: col(first + k),
                 dashed: false,
+                markers: false,
             })
             .collect(),
     };
@@ -157,6 +160,7 @@ pub fn history_panels(
                     label: s.clone(),
                     points: col(s0 + k),
                     dashed: false,
+                    markers: false,
                 })
                 .collect(),
         });

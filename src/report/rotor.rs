@@ -16,6 +16,7 @@ fn series(
         label: label.into(),
         points: pts,
         dashed: false,
+        markers: false,
     }
 }
 
@@ -87,6 +88,7 @@ pub fn harmonics_panel(rev: &Revolution, n_max: usize) -> Panel {
                     .map(|(n, a, b)| (n as f64, a.hypot(b)))
                     .collect(),
                 dashed: false,
+                markers: false,
             })
             .collect(),
     }
@@ -103,12 +105,27 @@ pub fn write_revolution_plots(dir: &Path, rev: &Revolution, n_max: usize) -> any
 }
 
 /// Write `fan.svg`: the fan diagram's branches (per nominal rev) against the speed ratio, with
-/// n/rev lines and the branch labels (thesis Fig. 2.4).
-pub fn write_fan_plot(path: &Path, fan: &crate::rotor::fan::Fan) -> anyhow::Result<()> {
+/// n/rev lines and the branch labels (thesis Fig. 2.4), and a published fan plot as open circles
+/// when one is given (`published`: its points and the nominal rotor speed, rad/s).
+pub fn write_fan_plot(
+    path: &Path,
+    fan: &crate::rotor::fan::Fan,
+    published: Option<(&[crate::rotor::verify::FanPoint], f64)>,
+) -> anyhow::Result<()> {
     let lines = super::mbd::fan_lines(&fan.ratios, &fan.steps, &fan.branches, |b, _| {
         fan.labels[b].clone()
     });
-    super::svg::write(&[super::mbd::fan_panel(&lines)], path)
+    let mut panel = super::mbd::fan_panel(&lines);
+    if let Some((pts, omega_ref)) = published {
+        let rev_hz = omega_ref / (2.0 * std::f64::consts::PI);
+        panel.series.push(Series {
+            label: "published (Bowen-Davies 2015)".into(),
+            points: pts.iter().map(|p| (p.x, p.frequency_hz / rev_hz)).collect(),
+            dashed: false,
+            markers: true,
+        });
+    }
+    super::svg::write(&[panel], path)
 }
 
 /// Write everything a trim leaves (`hhc rotor trim` and the sweep kind `trim`): `controls.csv`,

@@ -35,6 +35,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Dashed line (e.g. a reference).
     pub dashed: bool,
+    /// Points as open circles without a line (e.g. published data).
+    pub markers: bool,
 }
 
 /// One panel: axes, labels and its series.
@@ -167,6 +169,28 @@ pub fn render(panels: &[Panel]) -> String {
             } else {
                 ""
             };
+            if s.markers {
+                for q in s
+                    .points
+                    .iter()
+                    .filter(|q| q.0.is_finite() && q.1.is_finite())
+                {
+                    o += &format!(
+                        "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"3.5\" fill=\"none\" stroke=\"{color}\" stroke-width=\"1.5\"/>\n",
+                        px(q.0),
+                        py(q.1)
+                    );
+                }
+                let ly = top + 16.0 + 16.0 * si as f64;
+                o += &format!(
+                    "<circle cx=\"{:.1}\" cy=\"{ly:.1}\" r=\"3.5\" fill=\"none\" stroke=\"{color}\" stroke-width=\"1.5\"/>\n<text x=\"{:.1}\" y=\"{:.1}\">{}</text>\n",
+                    right - 175.0,
+                    right - 154.0,
+                    ly + 4.0,
+                    esc(&s.label)
+                );
+                continue;
+            }
             // Polylines between non-finite points.
             for run in s
                 .points
@@ -249,11 +273,13 @@ mod tests {
                     label: "free wake".into(),
                     points: vec![(0.0, 0.0), (50.0, f64::NAN), (100.0, 1.0)],
                     dashed: false,
+                    markers: false,
                 },
                 Series {
                     label: "Landgrebe".into(),
                     points: vec![(0.0, 0.0), (100.0, 1.0)],
                     dashed: true,
+                    markers: false,
                 },
             ],
         };

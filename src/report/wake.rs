@@ -29,12 +29,14 @@ pub fn tip_vortex_panels(c: &TipMeanCurve) -> Vec<Panel> {
             label: "free wake (mean)".into(),
             points: along(&c.mean, q),
             dashed: false,
+            markers: false,
         }];
         if let Some(refs) = &c.landgrebe {
             series.push(Series {
                 label: "Landgrebe at mean C_T".into(),
                 points: along(refs, q),
                 dashed: true,
+                markers: false,
             });
         }
         out.push(Panel {
@@ -57,6 +59,7 @@ pub fn history_panel(ct_history: &[(f64, f64)]) -> Panel {
             label: "free wake".into(),
             points: ct_history.to_vec(),
             dashed: false,
+            markers: false,
         }],
     }
 }

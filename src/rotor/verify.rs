@@ -60,6 +60,16 @@ pub fn bowen_davies_fan() -> anyhow::Result<Vec<FanPoint>> {
     Ok(out)
 }
 
+/// The published fan plot to draw with the fan of `m`: Bowen-Davies's for a rotor named
+/// "UH-60A" (the embedded rotor and its edited copies), none for other rotors.
+pub fn published_fan_for(m: &RotorModel) -> anyhow::Result<Option<Vec<FanPoint>>> {
+    Ok(if m.name == "UH-60A" {
+        Some(bowen_davies_fan()?)
+    } else {
+        None
+    })
+}
+
 /// Allowed error of a published curve at 100 % N_R: `(tolerance, relative)`.
 pub fn fan_tolerance(family: &str) -> (f64, bool) {
     match family {

@@ -134,6 +134,7 @@ pub fn write(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>, InputError>
                 label,
                 points: pts,
                 dashed: false,
+                markers: false,
             }
         };
         let series = if groups.is_empty() {

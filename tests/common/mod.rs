@@ -77,11 +77,13 @@ pub fn wake_opts(trailers: usize, revs: f64, dpsi_deg: f64) -> hhc::model::rotor
     }
 }
 
-/// Mass `int m dr` (kg) of the embedded UH-60A section table between the radii `e` and
-/// `radius_m` (m), the piecewise-constant table integrated exactly.
-pub fn blade_table_mass(e: f64, radius_m: f64) -> f64 {
+/// Mass and first and second mass moments `(M, S, I) = (int m dr, int m (r - e) dr,
+/// int m (r - e)^2 dr)` (kg, kg m, kg m^2) of the embedded UH-60A section table between a hinge at
+/// `e` (m) and the radius `radius_m`: the piecewise-constant table integrated exactly, segment by
+/// segment.
+fn blade_table_integrals(e: f64, radius_m: f64) -> (f64, f64, f64) {
     let t = hhc::structure::SectionTable::uh60a(1e9, 1e8).unwrap();
-    let mut mass = 0.0;
+    let (mut m0, mut s1, mut s2) = (0.0, 0.0, 0.0);
     for (k, &a) in t.stations.iter().enumerate() {
         let b = t
             .stations
@@ -90,34 +92,26 @@ pub fn blade_table_mass(e: f64, radius_m: f64) -> f64 {
             .unwrap_or(radius_m)
             .min(radius_m);
         let a = a.max(e);
-        if b > a {
-            mass += t.sections[k].mass[(0, 0)] * (b - a);
-        }
-    }
-    mass
-}
-
-/// First and second mass moments `(S, I) = (int m (r - e) dr, int m (r - e)^2 dr)` (kg m, kg m^2)
-/// of the UH-60A section table about a hinge at `e` (m), out to the radius `radius_m`: the
-/// piecewise-constant table integrated exactly, segment by segment (the rigid-blade reference
-/// of the hinge modes).
-pub fn rigid_blade_moments(e: f64, radius_m: f64) -> (f64, f64) {
-    let t = hhc::structure::SectionTable::uh60a(1e9, 1e8).unwrap();
-    let (mut s1, mut s2) = (0.0, 0.0);
-    for (k, &a) in t.stations.iter().enumerate() {
-        let b = t
-            .stations
-            .get(k + 1)
-            .copied()
-            .unwrap_or(radius_m)
-            .min(radius_m);
         if b <= a {
             continue;
         }
         let mu = t.sections[k].mass[(0, 0)];
+        m0 += mu * (b - a);
         s1 += mu * ((b - e).powi(2) - (a - e).powi(2)) / 2.0;
         s2 += mu * ((b - e).powi(3) - (a - e).powi(3)) / 3.0;
     }
+    (m0, s1, s2)
+}
+
+/// Mass (kg) of the embedded UH-60A section table between the radii `e` and `radius_m` (m).
+pub fn blade_table_mass(e: f64, radius_m: f64) -> f64 {
+    blade_table_integrals(e, radius_m).0
+}
+
+/// First and second mass moments `(S, I)` (kg m, kg m^2) of the UH-60A section table about a
+/// hinge at `e` (m), out to the radius `radius_m` (the rigid-blade reference of the hinge modes).
+pub fn rigid_blade_moments(e: f64, radius_m: f64) -> (f64, f64) {
+    let (_, s1, s2) = blade_table_integrals(e, radius_m);
     (s1, s2)
 }
 

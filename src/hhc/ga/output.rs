@@ -34,6 +34,7 @@ pub fn write_tuning(
             .map(|s| (s.generation as f64, f(s).log10()))
             .collect(),
         dashed,
+        markers: false,
     };
     let panel = Panel {
         title: "GA convergence (LQG weights)".into(),

@@ -190,6 +190,7 @@ pub fn write_identification(
                         .map(|(k, &tk)| (tk, src.y[j][(k, i)]))
                         .collect(),
                     dashed,
+                    markers: false,
                 };
                 Panel {
                     title: format!("step in {name}: {}", OUTPUT_NAMES[i]),

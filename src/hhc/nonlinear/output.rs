@@ -52,10 +52,13 @@ fn rev_amplitude(rev: &[(f64, [f64; 6])], c: usize, n: usize) -> f64 {
     2.0 * re.hypot(im) / rev.len().max(1) as f64
 }
 
+/// The hub components of [`component_rows`], in its order.
+pub const ALL_COMPONENTS: [&str; 6] = ["fz", "mx", "my", "fx", "fy", "mz"];
+
 /// Per hub component of run `r` on a rotor of `blades` blades: its name, the baseline and
 /// controlled N/rev amplitudes (N, N m) and the reduction (%): fz, mx, my (the controlled
-/// outputs), then fx, fy, mz.
-fn component_rows(
+/// outputs), then fx, fy, mz ([`ALL_COMPONENTS`]).
+pub fn component_rows(
     r: &ControlRun,
     blades: usize,
 ) -> impl Iterator<Item = (&'static str, f64, f64, f64)> + '_ {
@@ -73,6 +76,18 @@ fn component_rows(
         (name, b, c, 100.0 * (1.0 - c / b))
     });
     controlled.chain(others)
+}
+
+/// The largest peak-to-peak force (N) over the blades of load `load` (0 pitch link, 1 damper) in
+/// a recorded revolution ([`ControlRun::baseline_blade_loads`]); NaN without blade loads.
+pub fn blade_peak_to_peak_n(rev: &[Vec<[f64; 2]>], load: usize) -> f64 {
+    let blades = rev.first().map_or(0, Vec::len);
+    (0..blades)
+        .map(|b| {
+            let x: Vec<f64> = rev.iter().map(|s| s[b][load]).collect();
+            revolution_stats(&x).1
+        })
+        .fold(f64::NAN, f64::max)
 }
 
 /// Harmonics 1..=8 written per blade load.
@@ -287,6 +302,7 @@ fn write_plots(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
                         .map(|s| (s.t_s, amplitudes(&s.y)[i]))
                         .collect(),
                     dashed: false,
+                    markers: false,
                 })
                 .collect(),
         })
@@ -310,11 +326,13 @@ fn write_plots(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
                             label: "baseline".into(),
                             points: pts(&r.baseline_rev),
                             dashed: true,
+                            markers: false,
                         },
                         Series {
                             label: "controlled".into(),
                             points: pts(&r.last_rev),
                             dashed: false,
+                            markers: false,
                         },
                     ],
                 }

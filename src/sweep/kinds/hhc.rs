@@ -11,14 +11,18 @@
 //! GA's log10 alpha and log10 beta genes: with both, alpha / beta <= 10^(alpha_max - beta_min)
 //! bounds how aggressive a design can be). The case folder gets `plant/`, `design/`,
 //! `hhc_summary.csv` (`controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg`),
-//! time histories and plots. Results: per controller the N/rev reductions of fz, mx, my (%) and
-//! the largest HHC amplitude (deg), the revolutions the run took, and the wall time.
+//! `hhc_blade_loads.csv`, time histories and plots. Results: the baseline N/rev amplitudes of the
+//! six hub loads and the largest peak-to-peak pitch-link and damper force over the blades; per
+//! controller the N/rev reductions of fz, mx, my (the controlled three), fx, fy, mz (%), the
+//! largest HHC amplitude (deg), the revolutions the run took, whether it met the steady criterion
+//! (1/0), the peak-to-peak pitch-link and damper forces of the last revolution (N); the wall time.
 
 use super::rotor_input::{
     condition, default_condition, default_dpsi, default_max_trim_revs, rotor_model,
 };
 use crate::error::InputError;
 use crate::hhc::ga::tune::gene_bounds;
+use crate::hhc::nonlinear::output::{blade_peak_to_peak_n, component_rows, ALL_COMPONENTS};
 use crate::hhc::nonlinear::study::{study, write_study, StudyOptions};
 use crate::sweep::{CaseInput, Ctx, Study};
 use serde::Deserialize;
@@ -148,13 +152,22 @@ impl Study for Hhc {
     }
     fn columns(&self) -> Vec<String> {
         let mut c = Vec::new();
+        for comp in ALL_COMPONENTS {
+            let unit = if comp.starts_with('f') { "n" } else { "nm" };
+            c.push(format!("baseline_{comp}_4p_{unit}"));
+        }
+        c.push("baseline_pitch_link_p2p_n".into());
+        c.push("baseline_damper_p2p_n".into());
         for k in CONTROLLERS {
             let k = k.replace('-', "_");
-            for comp in ["fz", "mx", "my"] {
+            for comp in ALL_COMPONENTS {
                 c.push(format!("{k}_{comp}_reduction_pct"));
             }
             c.push(format!("{k}_max_hhc_deg"));
             c.push(format!("{k}_revs"));
+            c.push(format!("{k}_steady"));
+            c.push(format!("{k}_pitch_link_p2p_n"));
+            c.push(format!("{k}_damper_p2p_n"));
         }
         c.push("time_s".into());
         c
@@ -174,14 +187,25 @@ impl Study for Hhc {
         let summary = study(&m, &c, &o, &mut |st| (ctx.note)(&st.describe()))?;
         write_study(out, &summary)?;
         let mut v = Vec::new();
+        match summary.runs.first() {
+            Some(r) => {
+                v.extend(component_rows(r, r.blades).map(|(_, b, _, _)| b));
+                v.push(blade_peak_to_peak_n(&r.baseline_blade_loads, 0));
+                v.push(blade_peak_to_peak_n(&r.baseline_blade_loads, 1));
+            }
+            None => v.extend([f64::NAN; 8]),
+        }
         for k in CONTROLLERS {
             match summary.runs.iter().find(|r| r.controller == k) {
                 Some(r) => {
-                    v.extend(r.reduction_pct());
+                    v.extend(component_rows(r, r.blades).map(|(_, _, _, red)| red));
                     v.push(r.max_hhc_rad.to_degrees());
                     v.push(r.revs as f64);
+                    v.push(if r.steady { 1.0 } else { 0.0 });
+                    v.push(blade_peak_to_peak_n(&r.last_blade_loads, 0));
+                    v.push(blade_peak_to_peak_n(&r.last_blade_loads, 1));
                 }
-                None => v.extend([f64::NAN; 5]),
+                None => v.extend([f64::NAN; 11]),
             }
         }
         v.push(t0.elapsed().as_secs_f64());

@@ -87,7 +87,9 @@ impl Study for RotorFan {
         let (m, s) = prepare(case)?;
         let fan = crate::rotor::fan::fan(&m, &s.ratios, s.modes, |_, _| {})?;
         fan.write_csv(&out.join("fan.csv"), m.omega_rad_s)?;
-        crate::report::rotor::write_fan_plot(&out.join("fan.svg"), &fan)?;
+        let published = crate::rotor::verify::published_fan_for(&m)?;
+        let published = published.as_deref().map(|p| (p, m.omega_rad_s));
+        crate::report::rotor::write_fan_plot(&out.join("fan.svg"), &fan, published)?;
         let rev_hz = m.omega_rad_s / (2.0 * std::f64::consts::PI);
         let mut row = vec![m.omega_rad_s];
         for b in BRANCHES {
