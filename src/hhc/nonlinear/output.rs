@@ -30,6 +30,7 @@ use crate::hhc::identify::fit::OUTPUT_UNITS;
 use crate::hhc::{INPUT_NAMES, OUTPUT_NAMES};
 use crate::io::write_atomic;
 use crate::report::svg::{self, Panel, Series};
+use crate::rotor::harmonics::revolution_harmonics;
 use std::io::Write;
 use std::path::Path;
 
@@ -41,27 +42,22 @@ pub const SERVO_HARMONICS: [&str; 6] = ["F_c", "F_s", "L_c", "L_s", "A_c", "A_s"
 const OTHER_COMPONENTS: [(&str, usize); 3] = [("fx", 0), ("fy", 1), ("mz", 5)];
 
 /// Amplitude of the `n`/rev harmonic of hub component `c` over one recorded revolution
-/// (`(psi_deg, hub)` at equal azimuth steps): `2/K |sum_k h_k exp(-i n psi_k)|`.
+/// (`(psi_deg, hub)` at equal azimuth steps).
 fn rev_amplitude(rev: &[(f64, [f64; 6])], c: usize, n: usize) -> f64 {
-    let (mut re, mut im) = (0.0, 0.0);
-    for (psi_deg, h) in rev {
-        let a = n as f64 * psi_deg.to_radians();
-        re += h[c] * a.cos();
-        im -= h[c] * a.sin();
-    }
-    2.0 * re.hypot(im) / rev.len().max(1) as f64
+    let x: Vec<f64> = rev.iter().map(|(_, h)| h[c]).collect();
+    let psi0 = rev.first().map_or(0.0, |(p, _)| p.to_radians());
+    revolution_harmonics(&x, psi0, n)
+        .last()
+        .map_or(f64::NAN, |&(_, a, b)| a.hypot(b))
 }
 
 /// The hub components of [`component_rows`], in its order.
 pub const ALL_COMPONENTS: [&str; 6] = ["fz", "mx", "my", "fx", "fy", "mz"];
 
-/// Per hub component of run `r` on a rotor of `blades` blades: its name, the baseline and
+/// Per hub component of run `r`: its name, the baseline and
 /// controlled N/rev amplitudes (N, N m) and the reduction (%): fz, mx, my (the controlled
 /// outputs), then fx, fy, mz ([`ALL_COMPONENTS`]).
-pub fn component_rows(
-    r: &ControlRun,
-    blades: usize,
-) -> impl Iterator<Item = (&'static str, f64, f64, f64)> + '_ {
+pub fn component_rows(r: &ControlRun) -> impl Iterator<Item = (&'static str, f64, f64, f64)> + '_ {
     let (b, c, red) = (
         amplitudes(&r.baseline_y),
         amplitudes(&r.controlled_y),
@@ -70,8 +66,8 @@ pub fn component_rows(
     let controlled = (0..3).map(move |i| (COMPONENT_NAMES[i], b[i], c[i], red[i]));
     let others = OTHER_COMPONENTS.iter().map(move |&(name, k)| {
         let (b, c) = (
-            rev_amplitude(&r.baseline_rev, k, blades),
-            rev_amplitude(&r.last_rev, k, blades),
+            rev_amplitude(&r.baseline_rev, k, r.blades),
+            rev_amplitude(&r.last_rev, k, r.blades),
         );
         (name, b, c, 100.0 * (1.0 - c / b))
     });
@@ -96,23 +92,14 @@ const BLADE_HARMONICS: usize = 8;
 /// Mean, peak to peak and the amplitudes of harmonics `1..=BLADE_HARMONICS` of a signal sampled
 /// at equal steps over one revolution (the harmonics of the revolution's own azimuth).
 fn revolution_stats(x: &[f64]) -> (f64, f64, [f64; BLADE_HARMONICS]) {
-    let n = x.len().max(1) as f64;
-    let mean = x.iter().sum::<f64>() / n;
     let (lo, hi) = x
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(*v), b.max(*v))
         });
-    let h = std::array::from_fn(|j| {
-        let (mut re, mut im) = (0.0, 0.0);
-        for (k, v) in x.iter().enumerate() {
-            let a = 2.0 * std::f64::consts::PI * (j + 1) as f64 * k as f64 / n;
-            re += v * a.cos();
-            im -= v * a.sin();
-        }
-        2.0 * re.hypot(im) / n
-    });
-    (mean, hi - lo, h)
+    let h = revolution_harmonics(x, 0.0, BLADE_HARMONICS);
+    let amp = std::array::from_fn(|j| h[j + 1].1.hypot(h[j + 1].2));
+    (h[0].1, hi - lo, amp)
 }
 
 /// The summary table as text (one line per controller and component).
@@ -122,7 +109,7 @@ pub fn summary_table(runs: &[ControlRun]) -> String {
         "controller", "comp", "baseline_4p", "controlled_4p", "reduction%", "max_hhc_deg", "revs"
     );
     for r in runs {
-        for (comp, b, c, red) in component_rows(r, r.blades) {
+        for (comp, b, c, red) in component_rows(r) {
             s += &format!(
                 "{:<12} {:<4} {:>14.4e} {:>14.4e} {:>10.2} {:>12.4} {:>6}\n",
                 r.controller,
@@ -168,7 +155,7 @@ pub fn write_runs(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
         "controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg",
         runs,
         |w, r| {
-            for (comp, b, c, red) in component_rows(r, r.blades) {
+            for (comp, b, c, red) in component_rows(r) {
                 writeln!(
                     w,
                     "{},{comp},{b:e},{c:e},{red},{}",

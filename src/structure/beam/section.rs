@@ -215,8 +215,8 @@ impl SectionTable {
     /// with zero stiffness (the root fitting, the tip cap) take the nearest positive value of that
     /// column (inboard first).
     pub fn embedded(table: BladeTable, ea: f64, ga: f64) -> Result<Self, StructureError> {
-        let (text, label) = table.csv();
-        let cols = [
+        let (text, label, has_cg) = table.csv();
+        let mut cols = vec![
             "r_start_m",
             "r_end_m",
             "mass_kg_per_m",
@@ -225,18 +225,16 @@ impl SectionTable {
             "gj_n_m2",
             "torsional_inertia_kg_m",
         ];
+        if has_cg {
+            cols.push("cg_offset_m");
+        }
         let t = crate::io::read_csv_numeric_from(text.as_bytes(), label, &cols)
             .map_err(|e| StructureError::Invalid(e.0))?;
-        let cg = if text
-            .lines()
-            .any(|l| l.starts_with("r_start_m") && l.contains("cg_offset_m"))
-        {
-            let c = crate::io::read_csv_numeric_from(text.as_bytes(), label, &["cg_offset_m"])
-                .map_err(|e| StructureError::Invalid(e.0))?;
-            c.columns[0].clone()
-        } else {
-            vec![0.0; t.rows()]
-        };
+        let cg = t
+            .columns
+            .get(7)
+            .cloned()
+            .unwrap_or_else(|| vec![0.0; t.rows()]);
         let n = t.rows();
         // nearest segment with a positive value (inboard first)
         let nearest_pos = |c: usize, r: usize| {
@@ -262,14 +260,14 @@ impl SectionTable {
             let m = t.columns[2][r];
             let ip = t.columns[6][r];
             let (i2, i3) = (ip * ratio / (1.0 + ratio), ip / (1.0 + ratio));
-            let mut sec = Section::uncoupled(ea, ga, ga, v(5), v(3), v(4), m, i2, i3);
-            if x_cg != 0.0 {
-                sec.mass = Section::mass_matrix(
+            let sec = Section {
+                mass: Section::mass_matrix(
                     m,
                     &Vector3::new(0.0, x_cg, 0.0),
                     &Matrix3::from_diagonal(&Vector3::new(i2 + i3, i2, i3)),
-                );
-            }
+                ),
+                ..Section::uncoupled(ea, ga, ga, v(5), v(3), v(4), m, i2, i3)
+            };
             st.push(t.columns[0][r]);
             secs.push(sec);
         }
@@ -277,16 +275,19 @@ impl SectionTable {
     }
 }
 
-/// The embedded UH-60A blade tables.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The embedded UH-60A blade tables, named as rotor files (`[blade_structure] sections`) and
+/// multibody model files (`[[section_table]] builtin`) name them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
 pub enum BladeTable {
     /// `"uh60a"`: Yeo's properties as tabulated for DYMORE (TUM, 2017, in the public SONATA
     /// repository), Davis's rows inboard of 0.818 m, with the chordwise c.g. offsets
     /// (`data/uh60a_blade_yeo.csv`). Its fan plot is Bowen-Davies's (docs/rotor.md).
+    #[serde(rename = "uh60a")]
     Uh60a,
     /// `"uh60a-davis"`: Davis, NASA CR-166155 (a predesign study; `data/uh60a_blade_sections.csv`),
     /// no offsets. Its outboard flap and lag EI are 1.45 times Yeo's: elastic modes 10-20 % above
     /// the published fan plot.
+    #[serde(rename = "uh60a-davis")]
     Uh60aDavis,
 }
 
@@ -302,15 +303,18 @@ impl BladeTable {
         Self::ALL.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
     }
 
-    fn csv(self) -> (&'static str, &'static str) {
+    /// The table's text, its file name, and whether it has the `cg_offset_m` column.
+    fn csv(self) -> (&'static str, &'static str, bool) {
         match self {
             Self::Uh60a => (
                 include_str!("../../../data/uh60a_blade_yeo.csv"),
                 "data/uh60a_blade_yeo.csv",
+                true,
             ),
             Self::Uh60aDavis => (
                 include_str!("../../../data/uh60a_blade_sections.csv"),
                 "data/uh60a_blade_sections.csv",
+                false,
             ),
         }
     }

@@ -7,8 +7,7 @@ use super::super::joints::{Joint, JointKind};
 use super::super::rotation;
 use super::super::{NodeId, RigidBody, System, V6};
 use super::{
-    BuiltinTable, DamperSpec, ForceType, InterpSpec, JointType, ModelFile, Names, SectionSource,
-    TimeFnSpec,
+    DamperSpec, ForceType, InterpSpec, JointType, ModelFile, Names, SectionSource, TimeFnSpec,
 };
 use nalgebra::{Matrix3, Vector3};
 use std::collections::BTreeMap;
@@ -177,11 +176,7 @@ impl SectionSource {
     fn build(&self, what: &str) -> Result<SectionTable, crate::error::InputError> {
         match self {
             &Self::Builtin { table, ea_n, ga_n } => {
-                let t = match table {
-                    BuiltinTable::Uh60a => crate::structure::BladeTable::Uh60a,
-                    BuiltinTable::Uh60aDavis => crate::structure::BladeTable::Uh60aDavis,
-                };
-                SectionTable::embedded(t, ea_n, ga_n).map_err(|e| err(format!("{what}: {e}")))
+                SectionTable::embedded(table, ea_n, ga_n).map_err(|e| err(format!("{what}: {e}")))
             }
             Self::Rows { interp, rows } => {
                 let mut st = Vec::new();

@@ -179,7 +179,7 @@ pub enum SectionSource {
     /// `builtin`: an embedded table (piecewise constant).
     Builtin {
         /// Which table.
-        table: BuiltinTable,
+        table: crate::structure::BladeTable,
         /// Axial stiffness (N).
         ea_n: f64,
         /// Shear stiffness (N).
@@ -198,18 +198,6 @@ pub enum InterpSpec {
     Step,
 }
 
-/// `builtin` of a section table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BuiltinTable {
-    /// The UH-60A blade after Yeo (`data/uh60a_blade_yeo.csv`; mass, flap/lag EI, GJ, torsional
-    /// inertia and chordwise c.g. offset by radius, piecewise constant), with the given axial and
-    /// shear stiffness.
-    Uh60a,
-    /// The UH-60A blade after Davis (`data/uh60a_blade_sections.csv`, no offsets).
-    Uh60aDavis,
-}
-
 /// `[[section_table]]` as written; [`SectionTableSpec`] checks which fields go together.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -217,7 +205,7 @@ struct RawSectionTable {
     name: String,
     interp: Option<InterpSpec>,
     rows: Option<Vec<Vec<f64>>>,
-    builtin: Option<BuiltinTable>,
+    builtin: Option<crate::structure::BladeTable>,
     ea_n: Option<f64>,
     ga_n: Option<f64>,
 }

@@ -189,7 +189,7 @@ impl Study for Hhc {
         let mut v = Vec::new();
         match summary.runs.first() {
             Some(r) => {
-                v.extend(component_rows(r, r.blades).map(|(_, b, _, _)| b));
+                v.extend(component_rows(r).map(|(_, b, _, _)| b));
                 v.push(blade_peak_to_peak_n(&r.baseline_blade_loads, 0));
                 v.push(blade_peak_to_peak_n(&r.baseline_blade_loads, 1));
             }
@@ -198,7 +198,7 @@ impl Study for Hhc {
         for k in CONTROLLERS {
             match summary.runs.iter().find(|r| r.controller == k) {
                 Some(r) => {
-                    v.extend(component_rows(r, r.blades).map(|(_, _, _, red)| red));
+                    v.extend(component_rows(r).map(|(_, _, _, red)| red));
                     v.push(r.max_hhc_rad.to_degrees());
                     v.push(r.revs as f64);
                     v.push(if r.steady { 1.0 } else { 0.0 });
