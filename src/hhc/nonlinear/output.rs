@@ -332,3 +332,41 @@ fn write_plots(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A revolution of 90 equal steps starting at an arbitrary azimuth, with a known mean and
+    /// known 1/rev and 4/rev amplitudes on one hub component: the helpers return them to
+    /// rounding (discrete orthogonality over the revolution), and the peak to peak of a pure
+    /// sinusoid sampled on its crests is twice its amplitude.
+    #[test]
+    fn revolution_harmonics_of_a_synthetic_signal_are_exact() {
+        let n = 90;
+        let psi0 = 37.0f64;
+        let f = |psi: f64| 500.0 + 120.0 * (psi + 0.3).cos() + 80.0 * (4.0 * psi - 1.1).sin();
+        let rev: Vec<(f64, [f64; 6])> = (0..n)
+            .map(|k| {
+                let deg = psi0 + 360.0 * k as f64 / n as f64;
+                let mut h = [0.0; 6];
+                h[5] = f(deg.to_radians());
+                (deg, h)
+            })
+            .collect();
+        assert!((rev_amplitude(&rev, 5, 4) - 80.0).abs() < 1e-9);
+        assert!((rev_amplitude(&rev, 5, 1) - 120.0).abs() < 1e-9);
+        assert!(rev_amplitude(&rev, 0, 4).abs() < 1e-12);
+        let x: Vec<f64> = (0..n)
+            .map(|k| 300.0 + 50.0 * (2.0 * std::f64::consts::PI * 3.0 * k as f64 / n as f64).cos())
+            .collect();
+        let (mean, p2p, h) = revolution_stats(&x);
+        assert!((mean - 300.0).abs() < 1e-9);
+        assert!((p2p - 100.0).abs() < 1e-9);
+        assert!((h[2] - 50.0).abs() < 1e-9);
+        assert!(h.iter().enumerate().all(|(j, a)| j == 2 || a.abs() < 1e-9));
+        let loads: Vec<Vec<[f64; 2]>> = x.iter().map(|v| vec![[*v, 0.0], [2.0 * v, 0.0]]).collect();
+        assert!((blade_peak_to_peak_n(&loads, 0) - 200.0).abs() < 1e-9);
+        assert!(blade_peak_to_peak_n(&[], 0).is_nan());
+    }
+}
