@@ -126,4 +126,47 @@ impl FreeWake {
         }
         Ok(())
     }
+
+    /// Velocity at the collocation points `colloc` of blade `b` from unit rings of the newest
+    /// age of the same blade (its bound vortex and first trailed segments), `a[k * panels + j]`
+    /// (m/s per m^2/s): the near wake of the implicit circulation solve of the driven wake
+    /// (`crate::rotor::wake_inflow`), as the rigid lifting line's.
+    pub fn near_wake_influence(&self, b: usize, colloc: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        self.near_influence(b, colloc)
+    }
+
+    /// Replace the bound circulation of the newest age (after [`FreeWake::step_driven`]) by
+    /// `gamma_m2_s` (index `b * panels + k`): the implicit near-wake solve of the driven wake
+    /// corrects what it shed. Only the strengths change; the markers stay where the step put
+    /// them.
+    pub fn set_driven_bound(&mut self, gamma_m2_s: &[f64]) -> Result<(), WakeError> {
+        let (nb, np, na) = (self.nb(), self.np(), self.n_age);
+        if !self.driven || gamma_m2_s.len() != nb * np || !gamma_m2_s.iter().all(|g| g.is_finite())
+        {
+            return Err(WakeError::NonFinite(format!(
+                "driven wake: corrected bound circulation ({} given, {} expected, all finite) at step {}",
+                gamma_m2_s.len(),
+                nb * np,
+                self.steps
+            )));
+        }
+        let search = self.rollup_panels();
+        let mut gmax = 0.0f64;
+        for b in 0..nb {
+            let r = b * np..(b + 1) * np;
+            self.gamma_bound[r.clone()].copy_from_slice(&gamma_m2_s[r.clone()]);
+            let (rolled, _) = lifting::roll_up(&self.gamma_bound[r.clone()], search);
+            self.gamma[r.clone()].copy_from_slice(&rolled);
+            for k in 0..np {
+                self.ring[(b * np + k) * na] = if self.n_rollup == 0 {
+                    self.gamma[b * np + k]
+                } else {
+                    self.gamma_bound[b * np + k]
+                };
+                gmax = gmax.max(self.gamma_bound[b * np + k].abs());
+            }
+        }
+        self.loads.gamma_max_m2_s = gmax;
+        Ok(())
+    }
 }

@@ -109,7 +109,7 @@ impl FreeWake {
 
     /// Velocity at the collocation points of blade b from unit rings of age 0 of the same blade
     /// (bound segment + first trailed segments), `a[k * np + j]` (m/s per m^2/s).
-    fn near_influence(&self, b: usize, colloc: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    pub(super) fn near_influence(&self, b: usize, colloc: &[[f64; 3]]) -> Vec<[f64; 3]> {
         let (nt, np, na) = (self.nt(), self.np(), self.n_age);
         let euler = self.opts.numerics.scheme == WakeScheme::Euler && self.steps > 0;
         let (pos, count) = if euler {

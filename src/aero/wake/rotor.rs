@@ -264,16 +264,43 @@ impl FreeWake {
 
     /// Build the segments of the current wake for `pos` (with `count` valid ages).
     fn segments(&self, pos: &[[f64; 3]], count: usize) -> Segments<f64> {
+        self.segments_from(pos, count, None)
+    }
+
+    /// The segments of [`Self::segments`]; with `front` (lifting-line nodes, index `b *
+    /// trailers + m`) the bound vortex lies on `front` instead of the age-0 nodes and the
+    /// trailers continue from `front` to the age-0 nodes with the age-0 rings' strengths: the
+    /// blades moved on since the last wake step, their newest rings stretched to follow them.
+    fn segments_from(
+        &self,
+        pos: &[[f64; 3]],
+        count: usize,
+        front: Option<&[[f64; 3]]>,
+    ) -> Segments<f64> {
         let (nb, nt, np, na) = (self.nb(), self.nt(), self.np(), self.n_age);
-        let mut s = Segments::with_capacity(nb * nt * count);
+        let mut s = Segments::with_capacity(nb * nt * (count + 1));
         let ring = |b: usize, k: isize, j: usize| self.ring_at(b, k, j);
         for b in 0..nb {
             // Bound vortex: root -> tip, strength of ring 0.
+            let bound = |f: usize| match front {
+                Some(fr) => fr[f],
+                None => pos[f * na],
+            };
             for k in 0..np {
-                let a = pos[(b * nt + k) * na];
-                let c = pos[(b * nt + k + 1) * na];
+                let a = bound(b * nt + k);
+                let c = bound(b * nt + k + 1);
                 let rc = self.opts.physics.core_radius_over_c * self.span.chord_m[k];
                 s.push(a, c, ring(b, k as isize, 0), rc);
+            }
+            if let Some(fr) = front {
+                for m in 0..nt {
+                    let f = b * nt + m;
+                    let g = ring(b, m as isize - 1, 0) - ring(b, m as isize, 0);
+                    let (a, c) = (fr[f], pos[f * na]);
+                    if g != 0.0 && a != c {
+                        s.push(a, c, g, self.filament_core0(m));
+                    }
+                }
             }
             for m in 0..nt {
                 let f = b * nt + m;
@@ -729,6 +756,25 @@ impl FreeWake {
         Ok(self
             .eval
             .induce(&self.current_segments(), pts, self.opts.physics.core)?)
+    }
+
+    /// Induced velocity (m/s) at `pts` from the current wake with the blades' lifting lines
+    /// moved on to `front` (index `b * trailers + m`, m, frame H) since the last step
+    /// ([`Self::segments_from`]): between the wake steps of a driven wake.
+    pub fn induced_at_with_front(
+        &self,
+        front: &[[f64; 3]],
+        pts: &Points<f64>,
+    ) -> Result<Vec<[f64; 3]>, WakeError> {
+        if front.len() != self.nb() * self.nt() {
+            return Err(WakeError::Input(crate::error::InputError(format!(
+                "wake: {} lifting-line nodes given, {} expected (blades x wake.trailers)",
+                front.len(),
+                self.nb() * self.nt()
+            ))));
+        }
+        let seg = self.segments_from(&self.lattice.pos, self.lattice.count, Some(front));
+        Ok(self.eval.induce(&seg, pts, self.opts.physics.core)?)
     }
 
     /// Approximate bytes of state per wake segment (positions at two levels, velocity, ring
