@@ -16,18 +16,18 @@
 //! 4. the stall states advance over the step with the inputs of step 2, and the inflow states
 //!    with the blade normal loads of step 2 (Peters-He / Pitt-Peters / uniform momentum);
 //! 5. hub loads (the shaft reaction) and blade outputs are recorded;
-//! 6. free wake only, on every `wake.dpsi_deg / dpsi_deg`-th step: the sections'
+//! 6. free wake only: on every `wake.dpsi_deg / dpsi_deg`-th step the sections'
 //!    Kutta-Joukowski circulation of step 2 is shed into the wake with the lifting line on the
-//!    deformed blades, the wake convects, and its induced velocity at the stations' new
-//!    positions is held for the next wake step ([`super::wake_inflow`]: method, limits,
-//!    refused inputs).
+//!    deformed blades, solved with its near wake, and the wake convects; after every step the
+//!    wake's induced velocity at the deformed lifting line's collocation points is held for
+//!    the next step ([`super::wake_inflow`]: method, limits, refused inputs).
 //!
 //! **How the aerodynamic loads enter the Newton iterations**: they are refreshed on every
 //! Newton iterate ([`crate::structure::integrator::Integrator::step_with`]): the section loads
 //! follow the iterate's motion (aerodynamic damping and stiffness act implicitly), while the
 //! stall states and the inflow are held at their start-of-step values and advance once the
-//! step is accepted (the free wake's induced velocity is held over a whole wake step, so a
-//! section's air velocity changes within it only through its own motion). The iteration matrix
+//! step is accepted (the free wake's induced velocity is held over the step, so a section's
+//! air velocity changes within it only through its own motion). The iteration matrix
 //! has no aerodynamic Jacobian, so the Newton convergence is linear where the loads depend
 //! strongly on the motion; where the corrections stop contracting the integrator relaxes them
 //! (Aitken). The sections' unsteady/static region is held over the step
@@ -327,7 +327,6 @@ impl AeroelasticRotor {
                     .map(|b| {
                         b.iter()
                             .map(|st| StationRef {
-                                point: st.point,
                                 r_over_r: st.r_over_r,
                                 chord_m: st.params.chord_m,
                             })
@@ -493,7 +492,7 @@ impl AeroelasticRotor {
             let RotorStructure { system, blades, .. } = &self.rotor;
             let lf = system.state.load_factor;
             let records = &self.records;
-            w.after_step(self.step, system, blades, |b, i| records[b][i].out, lf, h)?;
+            w.after_step(self.step, system, blades, records, lf, h)?;
         }
         Ok(())
     }

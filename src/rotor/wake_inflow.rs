@@ -14,64 +14,79 @@
 //!    (the feathering axis, at `pitch_axis_over_c` of the chord from the leading edge) to the
 //!    quarter chord, `x_qc = x + (x_ref / c - 1/4) c e_2`, along the interpolated leading-edge
 //!    axis `e_2`. (The rigid wake's lifting line is the pitch axis; with the default 0.25 both
-//!    are the quarter chord.)
+//!    are the quarter chord.) Its panel midpoints are the collocation points.
 //! 2. **bound circulation**: Kutta-Joukowski at every aerodynamic station from the accepted
-//!    step's section output, `Gamma = 1/2 |U| c c_l` (`|U|` the section's in-plane speed, `c_l`
-//!    the static or ONERA lift coefficient the section used), times the ramp-on load factor,
-//!    interpolated linearly in r/R from the stations to the wake's panel midpoints (held
-//!    constant beyond the outermost stations);
-//! 3. **wake step**: the wake relaxes that circulation into its bound vortex (`wake.relax`),
-//!    rolls it up, sheds it and convects its markers with the lifting line at the new nodes
-//!    (the same march as the rigid-blade wake), in the free stream of the flight state the
-//!    rotor flies (not the rotor file's own `[flight]`);
-//! 4. **induced velocity**: the Biot-Savart sum of the whole wake (every blade's bound vortex
-//!    and trailed and shed filaments, the wake's evaluator) at the actual positions of the
-//!    stations (the beam load points) is stored and **held** over the next `k` rotor steps,
-//!    like the finite-state inflow states: the air velocity of a station is the free stream plus
-//!    its held induced velocity, on every Newton iterate of those steps.
+//!    step's section output, `Gamma_s = 1/2 |U| c c_l` (`|U|` the section's in-plane speed,
+//!    `c_l` the static or ONERA lift coefficient the section used), times the ramp-on load
+//!    factor, with its gradient with the air velocity (thin-airfoil slope, see
+//!    `circulation_and_gradient`), both interpolated linearly in r/R to the collocation points;
+//! 3. **wake step**: the wake sheds and convects its markers with the lifting line at the new
+//!    nodes (the same march as the rigid-blade wake), in the free stream of the flight state
+//!    the rotor flies (not the rotor file's own `[flight]`);
+//! 4. **implicit near wake** (`wake.circulation = "implicit"`, the default): the newest rings
+//!    (bound vortex and first trailed segments, unit influence `A` at the collocation points)
+//!    carry the circulation being solved for; with `v_far` the rest of the wake's induced
+//!    velocity there and `v_held` the velocity the sections flew with, the circulation is the
+//!    linearized fixed point `Gamma = Gamma_s + grad . (v_far + A Gamma - v_held)` (one linear
+//!    system per blade), relaxed by `wake.relax` against the previous wake step's and written
+//!    into the newest rings. This is the Weissinger-type solve of the rigid lifting line
+//!    ([`crate::aero::wake::lifting`]) with the section's own lift in place of the polar;
+//! 5. **induced velocity**: the Biot-Savart sum of the whole wake (every blade's bound vortex
+//!    and trailed filaments) at the collocation points, interpolated linearly in r/R to the
+//!    stations (held constant beyond the outermost collocation points; extrapolating linearly
+//!    toward the tip, where the tip vortex's downwash rises, made the coarse hover case diverge), is held over the next
+//!    rotor step, like the finite-state inflow states, on every Newton iterate.
 //!
-//! The coupling of circulation and inflow is explicit and lagged by one wake step: the
-//! induced velocity that sets a section's lift comes from the circulation shed at the previous
-//! wake step. The rigid lifting line solves its own near wake implicitly (Weissinger-type,
-//! [`crate::aero::wake::lifting`]); here the relaxation `wake.relax` (default 0.5) stands in for
-//! it: the explicit update's spanwise saw-tooth mode has a gain of about `2 c / dr` (panel
-//! width `dr`), stable while `1 - relax (1 + 2 c / dr) > -1`, which the default 8 trailers
-//! (narrowest panel about 0.5 m, chord 0.53 m on the UH-60A) satisfy.
+//! Between wake steps the wake's markers stay, but after every rotor step the induced velocity
+//! is evaluated again at the blades' new collocation points, with each blade's bound vortex
+//! moved to its present lifting line and its newest trailers stretched back to the last wake
+//! step's nodes ([`FreeWake::induced_at_with_front`]): a blade sweeps over the wake's vortices
+//! at the rotor's step, not the wake's, and the inflow changes every step instead of jumping
+//! every `k` steps.
+//!
+//! Why the collocation points and not the stations: a trailed filament leaves every node, and a
+//! beam load point may lie within a core radius of one, where the filament's velocity is
+//! near-singular and changes sign across it; evaluating there (the first version, until
+//! 2026-12-25) made the tip and root stations' inflow jump by up to 0.2 Omega R between wake
+//! steps (UH-60A, hover). The lifting-line theory's downwash is that of the panel midpoints.
+//! Why implicit: the explicit update (`[wake.experimental] circulation = "explicit"`: the
+//! sections' circulation shed as it is, relaxed) has a spanwise saw-tooth mode of gain about
+//! `2 c / dr` (panel width `dr`), stable only while `1 - relax (1 + 2 c / dr) > -1`.
 //!
 //! # Inputs refused (exit 2)
 //! `aero.tip_loss = true` (the wake models the tip vortex; a Prandtl factor would count the
 //! loss twice), `wake.dpsi_deg` not a whole multiple of the rotor step, `wake.peters_he_blend >
 //! 0` and `wake.initial = "prescribed"` (the blend and the prescribed start need the wake's own
 //! rigid lifting line; the elastic rotor's loads ramp on from zero, so its wake starts
-//! impulsively). ONERA dynamic stall (`aero.dynamic_stall`) is allowed: the sections run it with
+//! impulsively), and with the implicit near wake a roll-up at the blade (`wake.rollup_age_deg`
+//! under half a wake step). ONERA dynamic stall (`aero.dynamic_stall`) is allowed: the sections run it with
 //! the wake's inflow.
 //!
 //! Reference: Bhagwat & Leishman, JAHS 46(1) 2001 (the time-marching wake); Johnson,
 //! *Rotorcraft Aeromechanics* (2013), ch. 8 (lifting line with a free wake on elastic blades).
 
+use super::aeroelastic::StationRecord;
 use super::build::BladeHandles;
 use crate::aero::blade::SectionOutput;
 use crate::aero::wake::driven::BladeDrive;
 use crate::aero::wake::{Evaluator, FreeWake, WakeError};
 use crate::aero::AeroError;
 use crate::compute::biot_savart::Points;
-use crate::model::rotor::{Flight, RotorModel, WakeInitial};
+use crate::model::rotor::{Flight, RotorModel, WakeCirculation, WakeInitial};
 use crate::structure::beam::LoadPoint;
 use crate::structure::System;
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// An aerodynamic station as the wake sees it.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct StationRef {
-    /// Index of the load point in the beam's order.
-    pub point: usize,
     /// Undeformed r/R.
     pub r_over_r: f64,
     /// Chord (m).
     pub chord_m: f64,
 }
 
-/// The driven wake, its stations and the induced velocities held between wake steps.
+/// The driven wake, its stations and the induced velocities held over a rotor step.
 #[derive(Clone)]
 pub(super) struct WakeInflow {
     wake: FreeWake,
@@ -81,6 +96,13 @@ pub(super) struct WakeInflow {
     stations: Vec<Vec<StationRef>>,
     /// Held induced velocity per blade and station (m/s, frame H).
     held: Vec<Vec<Vector3<f64>>>,
+    /// Held induced velocity at the collocation points, index `b * panels + k` (m/s, frame H).
+    held_colloc: Vec<Vector3<f64>>,
+    /// Whether the newest circulation is solved with its near wake (`wake.circulation =
+    /// "implicit"`), else shed as the sections gave it (explicit).
+    implicit: bool,
+    /// Relaxation of the shed circulation (`wake.relax`).
+    relax: f64,
     /// Node radii (m).
     node_r_m: Vec<f64>,
     /// Reference line to quarter chord at the nodes, along e_2: `(x_ref / c - 1/4) c` (m).
@@ -119,6 +141,14 @@ pub(super) fn steps_per_wake_step(m: &RotorModel, dpsi_deg: f64) -> Result<usize
         return Err(input(
             "rotor model: wake.peters_he_blend must be 0 for the elastic rotor's free wake (the blend acts on the rigid wake's own lifting line)".into(),
         ));
+    }
+    if w.numerics.circulation == WakeCirculation::Implicit
+        && (w.physics.rollup_age_deg / w.numerics.dpsi_deg).round() < 1.0
+    {
+        return Err(input(format!(
+            "rotor model: wake.rollup_age_deg = {} must be at least half of wake.dpsi_deg = {} for the elastic rotor's implicit near wake (its newest rings carry the bound circulation as solved, not rolled up)",
+            w.physics.rollup_age_deg, w.numerics.dpsi_deg
+        )));
     }
     if w.numerics.initial != WakeInitial::Impulsive {
         return Err(input(
@@ -198,6 +228,7 @@ impl WakeInflow {
             .iter()
             .map(|s| vec![Vector3::zeros(); s.len()])
             .collect();
+        let np = wake.span().panels();
         wake.start_driven(&lifting_line(&node_r_m, &qc_offset_m, sys, blades))
             .map_err(wake_err)?;
         Ok(Self {
@@ -205,6 +236,9 @@ impl WakeInflow {
             every,
             stations,
             held,
+            held_colloc: vec![Vector3::zeros(); blades.len() * np],
+            implicit: m.wake.numerics.circulation == WakeCirculation::Implicit,
+            relax: m.wake.numerics.relax,
             node_r_m,
             qc_offset_m,
         })
@@ -238,36 +272,54 @@ impl WakeInflow {
     }
 
     /// After rotor step number `step` (1-based count) has been accepted: on every `k`-th step,
-    /// shed the sections' circulation (`section(b, i)`: the output of station `i` of blade `b`; scaled by the load
-    /// factor `lf`), step the wake with the deformed blades' lifting line and refresh the held
-    /// induced velocities at the stations (module docs, steps 1-4). `hub` gives the wake's
-    /// thrust and torque.
+    /// shed the sections' circulation (`records[b][i]`: station `i` of blade `b`; scaled by the
+    /// load factor `lf`), step the wake with the deformed blades' lifting line, solve the newest
+    /// bound circulation with its near wake (module docs) and refresh the held induced
+    /// velocities at the stations. `hub` gives the wake's thrust and torque.
     pub(super) fn after_step(
         &mut self,
         step: usize,
         sys: &System,
         blades: &[BladeHandles],
-        section: impl Fn(usize, usize) -> SectionOutput,
+        records: &[Vec<StationRecord>],
         lf: f64,
         hub: [f64; 6],
     ) -> Result<(), AeroError> {
+        let colloc = self.wake.span().colloc_r.clone();
+        let (nb, np) = (blades.len(), colloc.len());
         if !step.is_multiple_of(self.every) {
+            // between wake steps: the wake as it is, the blades' lifting lines where they are
+            let nodes = self.lifting_line(sys, blades);
+            let pts = self.colloc_points(&nodes, nb, np);
+            let v = self
+                .wake
+                .induced_at_with_front(&nodes, &pts)
+                .map_err(wake_err)?;
+            let v = finite(v, step)?;
+            self.hold(v, &colloc);
             return Ok(());
         }
-        let colloc = &self.wake.span().colloc_r;
-        let mut gamma = Vec::with_capacity(blades.len() * colloc.len());
-        for (b, st) in self.stations.iter().enumerate() {
-            let g: Vec<(f64, f64)> = st
-                .iter()
-                .enumerate()
-                .map(|(i, s)| {
-                    let o = section(b, i);
-                    let kj = 0.5 * o.flow.speed_m_s * s.chord_m * o.coeffs.cl * lf;
-                    (s.r_over_r, kj)
-                })
-                .collect();
-            gamma.extend(colloc.iter().map(|&r| crate::model::table_lerp(&g, r)));
+        // Kutta-Joukowski circulation of the stations and its gradient with the induced
+        // velocity (frame H), interpolated in r/R to the panel midpoints.
+        let mut gamma = Vec::with_capacity(nb * np);
+        let mut grad = Vec::with_capacity(nb * np);
+        for (st, rec) in self.stations.iter().zip(records) {
+            let mut tab: [Vec<(f64, f64)>; 4] = Default::default();
+            for (s, r) in st.iter().zip(rec) {
+                let (g, dg) = circulation_and_gradient(&r.out, &r.input.motion.axes, s.chord_m);
+                tab[0].push((s.r_over_r, g * lf));
+                for c in 0..3 {
+                    tab[c + 1].push((s.r_over_r, dg[c] * lf));
+                }
+            }
+            for &r in &colloc {
+                gamma.push(crate::model::table_lerp(&tab[0], r));
+                grad.push(Vector3::from_fn(|c, _| {
+                    crate::model::table_lerp(&tab[c + 1], r)
+                }));
+            }
         }
+        let old_bound = self.wake.gamma_bound().to_vec();
         let nodes = self.lifting_line(sys, blades);
         self.wake
             .step_driven(&BladeDrive {
@@ -277,26 +329,248 @@ impl WakeInflow {
                 torque_nm: -hub[5],
             })
             .map_err(wake_err)?;
-        let mut pts = Points::default();
-        for (b, st) in blades.iter().zip(&self.stations) {
-            let lp = sys.beam(b.beam).load_points(&sys.nodes);
-            for s in st {
-                pts.push(lp[s.point].position_m.into());
-            }
-        }
-        let v = self.wake.induced_at(&pts).map_err(wake_err)?;
-        let mut it = v.into_iter();
-        for h in self.held.iter_mut() {
-            for x in h.iter_mut() {
-                let vi = it.next().unwrap_or_default();
-                if !vi.iter().all(|c| c.is_finite()) {
-                    return Err(AeroError::Numerical(format!(
-                        "free-wake inflow of the elastic rotor: non-finite induced velocity at step {step}"
-                    )));
+        // The induced velocity at the lifting line's collocation points (panel midpoints of
+        // the deformed lifting line) with the circulation just shed.
+        let cp = self.colloc_points(&nodes, nb, np);
+        let v = self.wake.induced_at(&cp).map_err(wake_err)?;
+        let mut v = finite(v, step)?;
+        if self.implicit {
+            let relax = self.relax;
+            let shed = self.wake.gamma_bound().to_vec();
+            let mut bound = shed.clone();
+            for b in 0..nb {
+                let r = b * np..(b + 1) * np;
+                let cb: Vec<[f64; 3]> = r.clone().map(|i| [cp.x[i], cp.y[i], cp.z[i]]).collect();
+                let a = self.wake.near_wake_influence(b, &cb);
+                let solved = near_wake_solve(
+                    &a,
+                    &shed[r.clone()],
+                    &gamma[r.clone()],
+                    &grad[r.clone()],
+                    &v[r.clone()],
+                    &self.held_colloc[r.clone()],
+                )
+                .ok_or_else(|| {
+                    AeroError::Numerical(format!(
+                        "free-wake inflow of the elastic rotor: singular near-wake system of blade {} at step {step}",
+                        b + 1
+                    ))
+                })?;
+                for (k, g) in solved.into_iter().enumerate() {
+                    let o = old_bound[b * np + k];
+                    bound[b * np + k] = o + relax * (g - o);
                 }
-                *x = Vector3::from(vi);
+                // v = v_far + A ring: replace the shed rings' contribution by the solved ones
+                for k in 0..np {
+                    for j in 0..np {
+                        let d = bound[b * np + j] - shed[b * np + j];
+                        v[b * np + k] += Vector3::from(a[k * np + j]) * d;
+                    }
+                }
+            }
+            self.wake.set_driven_bound(&bound).map_err(wake_err)?;
+        }
+        self.hold(v, &colloc);
+        Ok(())
+    }
+
+    /// The panel midpoints of the lifting lines `nodes` (index `b * panels + k`).
+    fn colloc_points(&self, nodes: &[[f64; 3]], nb: usize, np: usize) -> Points<f64> {
+        let nt = self.node_r_m.len();
+        let mut pts = Points::default();
+        for b in 0..nb {
+            for k in 0..np {
+                let (a, c) = (nodes[b * nt + k], nodes[b * nt + k + 1]);
+                pts.push(std::array::from_fn(|i| 0.5 * (a[i] + c[i])));
             }
         }
-        Ok(())
+        pts
+    }
+
+    /// Hold the induced velocity `v` of the collocation points (at r/R `colloc`) and its
+    /// interpolation in r/R at the stations (held constant beyond the outermost points).
+    fn hold(&mut self, v: Vec<Vector3<f64>>, colloc: &[f64]) {
+        let np = colloc.len();
+        for (b, (h, st)) in self.held.iter_mut().zip(&self.stations).enumerate() {
+            let vb = &v[b * np..(b + 1) * np];
+            let tab: [Vec<(f64, f64)>; 3] =
+                std::array::from_fn(|c| colloc.iter().zip(vb).map(|(&r, vi)| (r, vi[c])).collect());
+            for (x, s) in h.iter_mut().zip(st) {
+                *x = Vector3::from_fn(|c, _| crate::model::table_lerp(&tab[c], s.r_over_r));
+            }
+        }
+        self.held_colloc = v;
+    }
+}
+
+/// The induced velocities of an evaluation, all finite, else the error naming the step.
+fn finite(v: Vec<[f64; 3]>, step: usize) -> Result<Vec<Vector3<f64>>, AeroError> {
+    if let Some(bad) = v.iter().position(|vi| !vi.iter().all(|c| c.is_finite())) {
+        return Err(AeroError::Numerical(format!(
+            "free-wake inflow of the elastic rotor: non-finite induced velocity at collocation point {bad}, step {step}"
+        )));
+    }
+    Ok(v.into_iter().map(Vector3::from).collect())
+}
+
+/// Kutta-Joukowski circulation `Gamma = 1/2 U c c_l` of a section output and its gradient
+/// with the air velocity (frame H, (m^2/s) per (m/s)): with `alpha = atan2(u_z, u_x)` and `U =
+/// |(u_x, u_z)|` in the section frame `axes`, `dGamma = 1/2 c (c_l dU + U a dalpha)`, the lift
+/// slope `a` the thin-airfoil `2 pi / sqrt(1 - M^2)` (M capped at 0.9). The slope only sets the
+/// near-wake coupling of the implicit solve; the lift itself is the section's.
+fn circulation_and_gradient(
+    o: &SectionOutput,
+    axes: &Matrix3<f64>,
+    chord_m: f64,
+) -> (f64, Vector3<f64>) {
+    let f = &o.flow;
+    let u = f.speed_m_s;
+    let g = 0.5 * u * chord_m * o.coeffs.cl;
+    if u <= 0.0 {
+        return (g, Vector3::zeros());
+    }
+    let m = f.mach.min(0.9);
+    let slope = 2.0 * std::f64::consts::PI / (1.0 - m * m).sqrt();
+    let (ux, uz) = (f.u_x_m_s, f.u_z_m_s);
+    let dw = Vector3::new(
+        o.coeffs.cl * ux / u - slope * uz / u,
+        0.0,
+        o.coeffs.cl * uz / u + slope * ux / u,
+    ) * (0.5 * chord_m);
+    (g, axes * dw)
+}
+
+/// The implicit near-wake solve of one blade (module docs): the circulation `g` that the
+/// sections would give with their own newest near wake, linearized about the state they were
+/// evaluated in: `g = gamma_s + grad . (v_far + A g - v_held)`, `v_far = v - A shed` (`v`: the
+/// induced velocity at the collocation points with the circulation `shed` in the newest rings;
+/// `A`: their unit influence, `a[k * np + j]`). `None` when the system is singular.
+fn near_wake_solve(
+    a: &[[f64; 3]],
+    shed: &[f64],
+    gamma_s: &[f64],
+    grad: &[Vector3<f64>],
+    v: &[Vector3<f64>],
+    v_held: &[Vector3<f64>],
+) -> Option<Vec<f64>> {
+    let np = shed.len();
+    let mut m = DMatrix::<f64>::identity(np, np);
+    let mut rhs = DVector::<f64>::zeros(np);
+    for k in 0..np {
+        let mut far = v[k];
+        for j in 0..np {
+            let akj = Vector3::from(a[k * np + j]);
+            far -= akj * shed[j];
+            m[(k, j)] -= grad[k].dot(&akj);
+        }
+        rhs[k] = gamma_s[k] + grad[k].dot(&(far - v_held[k]));
+    }
+    let x = m.lu().solve(&rhs)?;
+    x.iter()
+        .all(|g| g.is_finite())
+        .then(|| x.iter().copied().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::airfoil::Coeffs;
+    use crate::aero::section::{flow_from_components, section_flow, section_loads};
+    use nalgebra::Rotation3;
+
+    fn output(
+        axes: &Matrix3<f64>,
+        v_air: Vector3<f64>,
+        cl_of: impl Fn(f64) -> f64,
+    ) -> SectionOutput {
+        let zero = Vector3::zeros();
+        let flow = section_flow(axes, &zero, &zero, &zero, &v_air, 340.0);
+        let coeffs = Coeffs {
+            cl: cl_of(flow.alpha_rad),
+            cd: 0.0,
+            cm: 0.0,
+        };
+        let loads = section_loads(&flow, &coeffs, 1.225, 0.5, 0.25);
+        SectionOutput {
+            flow,
+            coeffs,
+            cn: 0.0,
+            loads,
+            force_n_m: zero,
+            moment_n_m_m: zero,
+            unsteady: false,
+        }
+    }
+
+    /// The gradient of the Kutta-Joukowski circulation is that of a section whose lift has the
+    /// thin-airfoil slope: central differences of `1/2 U c c_l(alpha)` with `c_l = a alpha` in
+    /// each direction of the air velocity, on a pitched and coned section frame.
+    #[test]
+    fn circulation_gradient_matches_finite_differences() {
+        let axes = *Rotation3::from_euler_angles(0.05, 0.12, 0.7).matrix();
+        let v0 = axes * Vector3::new(180.0, 3.0, 14.0);
+        let chord = 0.5;
+        let mach_of = |v: Vector3<f64>| {
+            let w = axes.transpose() * v;
+            flow_from_components(w[0], w[1], w[2], 340.0).mach
+        };
+        let m = mach_of(v0);
+        let a = 2.0 * std::f64::consts::PI / (1.0 - m * m).sqrt();
+        let gamma = |v: Vector3<f64>| {
+            let o = output(&axes, v, |al| a * al);
+            circulation_and_gradient(&o, &axes, chord).0
+        };
+        let (g0, grad) = circulation_and_gradient(&output(&axes, v0, |al| a * al), &axes, chord);
+        assert!((g0 - gamma(v0)).abs() < 1e-12);
+        let h = 1e-3;
+        for c in 0..3 {
+            let mut e = Vector3::zeros();
+            e[c] = h;
+            let fd = (gamma(v0 + e) - gamma(v0 - e)) / (2.0 * h);
+            assert!(
+                (fd - grad[c]).abs() < 1e-6 * grad.norm(),
+                "component {c}: finite difference {fd}, gradient {}",
+                grad[c]
+            );
+        }
+    }
+
+    /// With sections whose circulation is exactly linear in the air velocity, the solved
+    /// circulation is the fixed point of the blade and its newest near wake: evaluated with the
+    /// induced velocity the solved rings give (`v - A shed + A g`), the sections return `g`.
+    #[test]
+    fn near_wake_solve_is_the_fixed_point_of_linear_sections() {
+        let np = 4;
+        let a: Vec<[f64; 3]> = (0..np * np)
+            .map(|i| {
+                let (k, j) = (i / np, i % np);
+                let d = k as f64 - j as f64;
+                [0.01 * d, -0.02 * d, -0.3 / (1.0 + d * d)]
+            })
+            .collect();
+        let shed = [10.0, 14.0, 17.0, 12.0];
+        let gamma_s = [11.0, 15.5, 16.0, 13.0];
+        let grad: Vec<Vector3<f64>> = (0..np)
+            .map(|k| Vector3::new(0.1, 0.0, 0.6 + 0.1 * k as f64))
+            .collect();
+        let v: Vec<Vector3<f64>> = (0..np)
+            .map(|k| Vector3::new(0.5, 0.1, -12.0 - k as f64))
+            .collect();
+        let v_held: Vec<Vector3<f64>> = (0..np)
+            .map(|k| v[k] + Vector3::new(0.0, 0.0, 1.5))
+            .collect();
+        let g = near_wake_solve(&a, &shed, &gamma_s, &grad, &v, &v_held).unwrap();
+        for k in 0..np {
+            let mut vk = v[k];
+            for j in 0..np {
+                vk += Vector3::from(a[k * np + j]) * (g[j] - shed[j]);
+            }
+            let section = gamma_s[k] + grad[k].dot(&(vk - v_held[k]));
+            assert!(
+                (section - g[k]).abs() < 1e-10,
+                "panel {k}: {section} vs {}",
+                g[k]
+            );
+        }
     }
 }
