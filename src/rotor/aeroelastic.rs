@@ -492,7 +492,11 @@ impl AeroelasticRotor {
             let RotorStructure { system, blades, .. } = &self.rotor;
             let lf = system.state.load_factor;
             let records = &self.records;
-            w.after_step(self.step, system, blades, records, lf, h)?;
+            let section = |b: usize, i: usize| {
+                let r = &records[b][i];
+                (r.out, r.input.motion.axes)
+            };
+            w.after_step(self.step, system, blades, section, lf, h)?;
         }
         Ok(())
     }

@@ -65,7 +65,6 @@
 //! Reference: Bhagwat & Leishman, JAHS 46(1) 2001 (the time-marching wake); Johnson,
 //! *Rotorcraft Aeromechanics* (2013), ch. 8 (lifting line with a free wake on elastic blades).
 
-use super::aeroelastic::StationRecord;
 use super::build::BladeHandles;
 use crate::aero::blade::SectionOutput;
 use crate::aero::wake::driven::BladeDrive;
@@ -272,8 +271,8 @@ impl WakeInflow {
     }
 
     /// After rotor step number `step` (1-based count) has been accepted: on every `k`-th step,
-    /// shed the sections' circulation (`records[b][i]`: station `i` of blade `b`; scaled by the
-    /// load factor `lf`), step the wake with the deformed blades' lifting line, solve the newest
+    /// shed the sections' circulation (`section(b, i)`: the output and section frame of station
+    /// `i` of blade `b`; scaled by the load factor `lf`), step the wake with the deformed blades' lifting line, solve the newest
     /// bound circulation with its near wake (module docs) and refresh the held induced
     /// velocities at the stations. `hub` gives the wake's thrust and torque.
     pub(super) fn after_step(
@@ -281,7 +280,7 @@ impl WakeInflow {
         step: usize,
         sys: &System,
         blades: &[BladeHandles],
-        records: &[Vec<StationRecord>],
+        section: impl Fn(usize, usize) -> (SectionOutput, Matrix3<f64>),
         lf: f64,
         hub: [f64; 6],
     ) -> Result<(), AeroError> {
@@ -303,10 +302,11 @@ impl WakeInflow {
         // velocity (frame H), interpolated in r/R to the panel midpoints.
         let mut gamma = Vec::with_capacity(nb * np);
         let mut grad = Vec::with_capacity(nb * np);
-        for (st, rec) in self.stations.iter().zip(records) {
+        for (b, st) in self.stations.iter().enumerate() {
             let mut tab: [Vec<(f64, f64)>; 4] = Default::default();
-            for (s, r) in st.iter().zip(rec) {
-                let (g, dg) = circulation_and_gradient(&r.out, &r.input.motion.axes, s.chord_m);
+            for (i, s) in st.iter().enumerate() {
+                let (out, axes) = section(b, i);
+                let (g, dg) = circulation_and_gradient(&out, &axes, s.chord_m);
                 tab[0].push((s.r_over_r, g * lf));
                 for c in 0..3 {
                     tab[c + 1].push((s.r_over_r, dg[c] * lf));
