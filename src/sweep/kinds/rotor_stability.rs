@@ -13,14 +13,10 @@
 //! damping ratio; the count of modes with `Re s > 0` and of modes; the trim's revolutions and the
 //! wall time.
 
-use super::rotor_input::{
-    condition, condition_spec, default_condition, default_dpsi, default_max_trim_revs, rotor_model,
-    write_model,
-};
+use super::rotor_input::{default_condition, default_dpsi, default_max_trim_revs};
+use super::trim::TrimCase;
 use crate::error::InputError;
-use crate::rotor::aeroelastic::AeroelasticOptions;
 use crate::rotor::floquet::{fan_branches, rotor_stability, StabilityOptions, StabilitySummary};
-use crate::rotor::study::{trim_options, trim_rotor, TrimState};
 use crate::sweep::{CaseInput, Ctx, Study};
 use serde::Deserialize;
 use std::path::Path;
@@ -55,41 +51,21 @@ const KIND: &str = "rotor-stability";
 
 /// A case's inputs, read and checked once.
 struct Prepared {
-    model: crate::model::rotor::RotorModel,
-    condition: crate::model::condition::Condition,
-    condition_spec: String,
-    aopts: AeroelasticOptions,
-    topts: crate::rotor::trim::TrimOptions,
-    dpsi_deg: f64,
+    trim: TrimCase,
     opts: StabilityOptions,
 }
 
 fn prepare(case: &CaseInput) -> Result<Prepared, InputError> {
     let s: Settings = case.settings_as(KIND)?;
-    let bad = |m: String| InputError(format!("{}: settings.{KIND}.{m}", case.label));
-    let aopts = AeroelasticOptions {
-        dpsi_deg: s.dpsi_deg,
-        ..Default::default()
-    };
-    aopts
-        .validate()
-        .map_err(|e| bad(format!("dpsi_deg: {}", e.0)))?;
-    let topts = trim_options(s.max_revs).map_err(|e| bad(format!("max_revs: {}", e.0)))?;
+    let trim = TrimCase::prepare(case, KIND, &s.condition, s.dpsi_deg, s.max_revs)?;
     let opts = StabilityOptions {
         revs: s.revs,
         perturbation_m_s: s.perturbation_m_s,
         ..Default::default()
     };
-    opts.validate().map_err(|e| bad(e.0))?;
-    Ok(Prepared {
-        condition: condition(case, KIND, &s.condition)?,
-        condition_spec: condition_spec(&s.condition, case.base_dir),
-        model: rotor_model(case)?,
-        aopts,
-        topts,
-        dpsi_deg: s.dpsi_deg,
-        opts,
-    })
+    opts.validate()
+        .map_err(|e| InputError(format!("{}: settings.{KIND}.{}", case.label, e.0)))?;
+    Ok(Prepared { trim, opts })
 }
 
 impl Study for RotorStability {
@@ -120,13 +96,10 @@ impl Study for RotorStability {
     fn run(&self, case: &CaseInput, out: &Path, _ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
         let p = prepare(case)?;
         let t0 = std::time::Instant::now();
-        let trimmed = trim_rotor(&p.model, &p.condition, p.aopts, p.topts, &mut |_| {})?;
-        let model_file = write_model(case, out)?;
-        let state = TrimState::of(model_file, &p.condition_spec, p.dpsi_deg, &trimmed);
-        crate::report::rotor::write_trim_outputs(out, &trimmed, &state, p.model.blades)?;
-        let branches = fan_branches(&p.model)?;
+        let (trimmed, state) = p.trim.trim_and_write(case, out)?;
+        let branches = fan_branches(&p.trim.model)?;
         let modes = rotor_stability(&trimmed.rotor, &branches, &p.opts, |_, _| {})?;
-        let omega = p.model.omega_rad_s;
+        let omega = p.trim.model.omega_rad_s;
         crate::report::rotor::write_stability(&out.join("stability.csv"), &modes, omega)?;
         crate::report::rotor::write_stability_plot(&out.join("stability.svg"), &modes)?;
         let x = StabilitySummary::of(&modes);

@@ -20,7 +20,7 @@ use crate::error::InputError;
 use crate::model::condition::Condition;
 use crate::model::rotor::RotorModel;
 use crate::rotor::aeroelastic::AeroelasticOptions;
-use crate::rotor::study::{hub_amplitude, trim_options, trim_rotor, TrimState};
+use crate::rotor::study::{hub_amplitude, trim_options, trim_rotor, TrimState, Trimmed};
 use crate::rotor::trim::TrimOptions;
 use crate::sweep::{CaseInput, Ctx, Study};
 use serde::Deserialize;
@@ -40,35 +40,70 @@ struct Settings {
     max_revs: usize,
 }
 
-struct Prepared {
-    model: RotorModel,
-    condition: Condition,
+/// A trim case's inputs, read and checked once: the `trim` kind and the kinds that trim the
+/// rotor as their first step (`rotor-stability`).
+pub(super) struct TrimCase {
+    pub(super) model: RotorModel,
+    pub(super) condition: Condition,
     condition_spec: String,
     aopts: AeroelasticOptions,
     topts: TrimOptions,
     dpsi_deg: f64,
 }
 
-fn prepare(case: &CaseInput) -> Result<Prepared, InputError> {
+impl TrimCase {
+    /// The case's rotor and the settings `condition`, `dpsi_deg`, `max_revs` of `[settings.KIND]`
+    /// checked (errors name the case and the field).
+    pub(super) fn prepare(
+        case: &CaseInput,
+        kind: &str,
+        condition_name: &str,
+        dpsi_deg: f64,
+        max_revs: usize,
+    ) -> Result<Self, InputError> {
+        let bad = |m: String| InputError(format!("{}: settings.{kind}.{m}", case.label));
+        let aopts = AeroelasticOptions {
+            dpsi_deg,
+            ..Default::default()
+        };
+        aopts
+            .validate()
+            .map_err(|e| bad(format!("dpsi_deg: {}", e.0)))?;
+        let topts = trim_options(max_revs).map_err(|e| bad(e.0))?;
+        Ok(Self {
+            model: rotor_model(case)?,
+            condition: condition(case, kind, condition_name)?,
+            condition_spec: condition_spec(condition_name, case.base_dir),
+            aopts,
+            topts,
+            dpsi_deg,
+        })
+    }
+
+    /// Trim the rotor and write what `hhc rotor trim` writes, with the case's rotor as
+    /// `rotor.toml` (named by `trim.toml`, so that the folder restarts).
+    pub(super) fn trim_and_write(
+        &self,
+        case: &CaseInput,
+        out: &Path,
+    ) -> anyhow::Result<(Trimmed, TrimState)> {
+        let trimmed = trim_rotor(
+            &self.model,
+            &self.condition,
+            self.aopts,
+            self.topts,
+            &mut |_| {},
+        )?;
+        let model_file = write_model(case, out)?;
+        let state = TrimState::of(model_file, &self.condition_spec, self.dpsi_deg, &trimmed);
+        crate::report::rotor::write_trim_outputs(out, &trimmed, &state, self.model.blades)?;
+        Ok((trimmed, state))
+    }
+}
+
+fn prepare(case: &CaseInput) -> Result<TrimCase, InputError> {
     let s: Settings = case.settings_as("trim")?;
-    let bad = |m: String| InputError(format!("{}: settings.trim.{m}", case.label));
-    let aopts = AeroelasticOptions {
-        dpsi_deg: s.dpsi_deg,
-        ..Default::default()
-    };
-    aopts
-        .validate()
-        .map_err(|e| bad(format!("dpsi_deg: {}", e.0)))?;
-    let topts = trim_options(s.max_revs).map_err(|e| bad(e.0))?;
-    let cond = condition(case, "trim", &s.condition)?;
-    Ok(Prepared {
-        model: rotor_model(case)?,
-        condition: cond,
-        condition_spec: condition_spec(&s.condition, case.base_dir),
-        aopts,
-        topts,
-        dpsi_deg: s.dpsi_deg,
-    })
+    TrimCase::prepare(case, "trim", &s.condition, s.dpsi_deg, s.max_revs)
 }
 
 impl Study for Trim {
@@ -104,11 +139,8 @@ impl Study for Trim {
     fn run(&self, case: &CaseInput, out: &Path, _ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
         let p = prepare(case)?;
         let t0 = std::time::Instant::now();
-        let trimmed = trim_rotor(&p.model, &p.condition, p.aopts, p.topts, &mut |_| {})?;
-        let model_file = write_model(case, out)?;
-        let state = TrimState::of(model_file, &p.condition_spec, p.dpsi_deg, &trimmed);
+        let (trimmed, state) = p.trim_and_write(case, out)?;
         let n = p.model.blades;
-        crate::report::rotor::write_trim_outputs(out, &trimmed, &state, n)?;
         let (y, u, c) = (trimmed.trim.y, state.servo_m, state.controls_deg);
         let rev = &trimmed.revolution;
         Ok(vec![
