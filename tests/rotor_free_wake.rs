@@ -194,8 +194,9 @@ fn hover_thrust_against_the_rigid_free_wake_and_peters_he() {
         dt_fw.abs() < 0.25 * t_fw,
         "the elastic free wake's thrust swings by {dt_fw} N"
     );
-    // The rigid-blade wake at the elastic blade's pitch at 0.75 R and coning: 79.0 kN, 15 %
-    // under the elastic rotor's 93.4 kN (with the inflow taken at the stations, until
+    // The rigid-blade wake at the elastic blade's pitch at 0.75 R and coning: 77.2-79.0 kN, 15-17 %
+    // under the elastic rotor's 93.4 kN (a rounding-level change of that pitch moved it by 2 %:
+    // the rigid hover wake is not periodic either) (with the inflow taken at the stations, until
     // 2026-12-25: 94.7 against 89.7 kN). The difference is open (issue #26); both carry a tip
     // vortex, so both stay under Peters-He without tip loss.
     assert!(t_rigid < t_ph, "rigid {t_rigid} vs Peters-He {t_ph}");

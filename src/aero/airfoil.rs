@@ -80,28 +80,15 @@ impl Table2 {
                 "angle of attack {alpha_deg} deg outside the table range [{a0}, {a1}]"
             )));
         }
-        let (i, ta) = bracket(&self.alpha_deg, alpha_deg);
+        let (i, _, ta) = crate::model::bracket(&self.alpha_deg, alpha_deg);
         let nm = self.mach.len();
-        let (j, tm) = if nm == 1 {
-            (0, 0.0)
-        } else {
-            bracket(&self.mach, mach.clamp(self.mach[0], self.mach[nm - 1]))
-        };
-        let j1 = (j + 1).min(nm - 1);
+        let (j, j1, tm) =
+            crate::model::bracket(&self.mach, mach.clamp(self.mach[0], self.mach[nm - 1]));
         let v = |ii: usize, jj: usize| self.values[ii * nm + jj];
         let lo = v(i, j) + tm * (v(i, j1) - v(i, j));
         let hi = v(i + 1, j) + tm * (v(i + 1, j1) - v(i + 1, j));
         Ok(lo + ta * (hi - lo))
     }
-}
-
-/// Index i with x[i] <= v <= x[i+1] and the fraction along the interval.
-fn bracket(x: &[f64], v: f64) -> (usize, f64) {
-    let n = x.len();
-    let k = x.partition_point(|&a| a <= v);
-    let i = k.saturating_sub(1).min(n - 2);
-    let t = ((v - x[i]) / (x[i + 1] - x[i])).clamp(0.0, 1.0);
-    (i, t)
 }
 
 /// Static coefficients at one point.

@@ -37,6 +37,20 @@ pub fn table_lerp(pts: &[(f64, f64)], x: f64) -> f64 {
     }
 }
 
+/// Where `x` falls among the increasing abscissae `xs`: `(i, j, t)`, the interpolated value being
+/// `y[i] + t (y[j] - y[i])`, held constant beyond the ends as in [`table_lerp`] (`t` in [0, 1];
+/// `i = j = 0` for fewer than two points). For a lookup repeated at fixed abscissae.
+pub fn bracket(xs: &[f64], x: f64) -> (usize, usize, f64) {
+    match xs.len() {
+        0 | 1 => (0, 0, 0.0),
+        n => {
+            let i = xs.partition_point(|&a| a <= x).saturating_sub(1).min(n - 2);
+            let t = ((x - xs[i]) / (xs[i + 1] - xs[i])).clamp(0.0, 1.0);
+            (i, i + 1, t)
+        }
+    }
+}
+
 /// A unit variant of a settings enum from its file name (`"lamb-oseen"`, `"pc2b"`); `what` names
 /// the setting in the error, which lists the accepted names.
 pub fn parse_name<T: serde::de::DeserializeOwned>(what: &str, s: &str) -> Result<T, InputError> {
@@ -82,4 +96,26 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(
             .unwrap_or_default();
         InputError(format!("{label}: {line}{}", e.message()))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{bracket, table_lerp};
+
+    /// A linear function is reproduced exactly inside the abscissae, and beyond them both
+    /// lookups hold the end values; with one point the bracket names it.
+    #[test]
+    fn bracket_interpolates_as_table_lerp() {
+        let xs = [0.2, 0.5, 0.55, 1.0];
+        let f = |x: f64| 3.0 - 2.0 * x;
+        let pts: Vec<(f64, f64)> = xs.iter().map(|&x| (x, f(x))).collect();
+        for x in [-1.0, 0.2, 0.3, 0.5, 0.52, 0.9, 1.0, 4.0] {
+            let (i, j, t) = bracket(&xs, x);
+            let y = pts[i].1 + t * (pts[j].1 - pts[i].1);
+            let want = f(x.clamp(0.2, 1.0));
+            assert!((y - want).abs() < 1e-14, "x {x}: {y} vs {want}");
+            assert!((y - table_lerp(&pts, x)).abs() < 1e-14);
+        }
+        assert_eq!(bracket(&[0.7], 3.0), (0, 0, 0.0));
+    }
 }

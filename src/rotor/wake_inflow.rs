@@ -95,6 +95,12 @@ pub(super) struct WakeInflow {
     stations: Vec<Vec<StationRef>>,
     /// Held induced velocity per blade and station (m/s, frame H).
     held: Vec<Vec<Vector3<f64>>>,
+    /// Interpolation in r/R from each blade's stations to the collocation points
+    /// ([`crate::model::bracket`]: constant beyond the outermost stations).
+    to_colloc: Vec<Vec<(usize, usize, f64)>>,
+    /// Interpolation in r/R from the collocation points to each blade's stations (constant
+    /// beyond the outermost collocation points).
+    to_station: Vec<Vec<(usize, usize, f64)>>,
     /// Held induced velocity at the collocation points, index `b * panels + k` (m/s, frame H).
     held_colloc: Vec<Vector3<f64>>,
     /// Whether the newest circulation is solved with its near wake (`wake.circulation =
@@ -228,6 +234,25 @@ impl WakeInflow {
             .map(|s| vec![Vector3::zeros(); s.len()])
             .collect();
         let np = wake.span().panels();
+        let colloc = &wake.span().colloc_r;
+        let to_colloc = stations
+            .iter()
+            .map(|st| {
+                let r: Vec<f64> = st.iter().map(|s| s.r_over_r).collect();
+                colloc
+                    .iter()
+                    .map(|&x| crate::model::bracket(&r, x))
+                    .collect()
+            })
+            .collect();
+        let to_station = stations
+            .iter()
+            .map(|st| {
+                st.iter()
+                    .map(|s| crate::model::bracket(colloc, s.r_over_r))
+                    .collect()
+            })
+            .collect();
         wake.start_driven(&lifting_line(&node_r_m, &qc_offset_m, sys, blades))
             .map_err(wake_err)?;
         Ok(Self {
@@ -235,6 +260,8 @@ impl WakeInflow {
             every,
             stations,
             held,
+            to_colloc,
+            to_station,
             held_colloc: vec![Vector3::zeros(); blades.len() * np],
             implicit: m.wake.numerics.circulation == WakeCirculation::Implicit,
             relax: m.wake.numerics.relax,
@@ -284,8 +311,7 @@ impl WakeInflow {
         lf: f64,
         hub: [f64; 6],
     ) -> Result<(), AeroError> {
-        let colloc = self.wake.span().colloc_r.clone();
-        let (nb, np) = (blades.len(), colloc.len());
+        let (nb, np) = (blades.len(), self.wake.span().panels());
         if !step.is_multiple_of(self.every) {
             // between wake steps: the wake as it is, the blades' lifting lines where they are
             let nodes = self.lifting_line(sys, blades);
@@ -295,7 +321,7 @@ impl WakeInflow {
                 .induced_at_with_front(&nodes, &pts)
                 .map_err(wake_err)?;
             let v = finite(v, step)?;
-            self.hold(v, &colloc);
+            self.hold(v);
             return Ok(());
         }
         // Kutta-Joukowski circulation of the stations and its gradient with the induced
@@ -303,20 +329,16 @@ impl WakeInflow {
         let mut gamma = Vec::with_capacity(nb * np);
         let mut grad = Vec::with_capacity(nb * np);
         for (b, st) in self.stations.iter().enumerate() {
-            let mut tab: [Vec<(f64, f64)>; 4] = Default::default();
-            for (i, s) in st.iter().enumerate() {
-                let (out, axes) = section(b, i);
-                let (g, dg) = circulation_and_gradient(&out, &axes, s.chord_m);
-                tab[0].push((s.r_over_r, g * lf));
-                for c in 0..3 {
-                    tab[c + 1].push((s.r_over_r, dg[c] * lf));
-                }
-            }
-            for &r in &colloc {
-                gamma.push(crate::model::table_lerp(&tab[0], r));
-                grad.push(Vector3::from_fn(|c, _| {
-                    crate::model::table_lerp(&tab[c + 1], r)
-                }));
+            let at: Vec<(f64, Vector3<f64>)> = (0..st.len())
+                .map(|i| {
+                    let (out, axes) = section(b, i);
+                    let (g, dg) = circulation_and_gradient(&out, &axes, st[i].chord_m);
+                    (g * lf, dg * lf)
+                })
+                .collect();
+            for &(i, j, t) in &self.to_colloc[b] {
+                gamma.push(at[i].0 + t * (at[j].0 - at[i].0));
+                grad.push(at[i].1 + (at[j].1 - at[i].1) * t);
             }
         }
         let old_bound = self.wake.gamma_bound().to_vec();
@@ -370,7 +392,7 @@ impl WakeInflow {
             }
             self.wake.set_driven_bound(&bound).map_err(wake_err)?;
         }
-        self.hold(v, &colloc);
+        self.hold(v);
         Ok(())
     }
 
@@ -387,16 +409,14 @@ impl WakeInflow {
         pts
     }
 
-    /// Hold the induced velocity `v` of the collocation points (at r/R `colloc`) and its
-    /// interpolation in r/R at the stations (held constant beyond the outermost points).
-    fn hold(&mut self, v: Vec<Vector3<f64>>, colloc: &[f64]) {
-        let np = colloc.len();
-        for (b, (h, st)) in self.held.iter_mut().zip(&self.stations).enumerate() {
+    /// Hold the induced velocity `v` of the collocation points and its interpolation in r/R at
+    /// the stations (held constant beyond the outermost points).
+    fn hold(&mut self, v: Vec<Vector3<f64>>) {
+        let np = self.wake.span().panels();
+        for (b, (h, w)) in self.held.iter_mut().zip(&self.to_station).enumerate() {
             let vb = &v[b * np..(b + 1) * np];
-            let tab: [Vec<(f64, f64)>; 3] =
-                std::array::from_fn(|c| colloc.iter().zip(vb).map(|(&r, vi)| (r, vi[c])).collect());
-            for (x, s) in h.iter_mut().zip(st) {
-                *x = Vector3::from_fn(|c, _| crate::model::table_lerp(&tab[c], s.r_over_r));
+            for (x, &(i, j, t)) in h.iter_mut().zip(w) {
+                *x = vb[i] + (vb[j] - vb[i]) * t;
             }
         }
         self.held_colloc = v;
