@@ -94,20 +94,10 @@ impl FreeWake {
             )));
         }
         let relax = self.opts.numerics.relax;
-        let search = self.rollup_panels();
-        let mut gmax = 0.0f64;
-        for b in 0..nb {
-            let r = b * np..(b + 1) * np;
-            for (gb, g) in self.gamma_bound[r.clone()]
-                .iter_mut()
-                .zip(&d.gamma_m2_s[r.clone()])
-            {
-                *gb += relax * (g - *gb);
-                gmax = gmax.max(gb.abs());
-            }
-            let (rolled, _) = lifting::roll_up(&self.gamma_bound[r.clone()], search);
-            self.gamma[r].copy_from_slice(&rolled);
+        for (gb, g) in self.gamma_bound.iter_mut().zip(d.gamma_m2_s) {
+            *gb += relax * (g - *gb);
         }
+        let gmax = self.roll_up_bound();
         let m = &self.model;
         let rho = m.atmosphere.density_kg_m3;
         let big_r = m.radius_m;
@@ -127,14 +117,6 @@ impl FreeWake {
         Ok(())
     }
 
-    /// Velocity at the collocation points `colloc` of blade `b` from unit rings of the newest
-    /// age of the same blade (its bound vortex and first trailed segments), `a[k * panels + j]`
-    /// (m/s per m^2/s): the near wake of the implicit circulation solve of the driven wake
-    /// (`crate::rotor::wake_inflow`), as the rigid lifting line's.
-    pub fn near_wake_influence(&self, b: usize, colloc: &[[f64; 3]]) -> Vec<[f64; 3]> {
-        self.near_influence(b, colloc)
-    }
-
     /// Replace the bound circulation of the newest age (after [`FreeWake::step_driven`]) by
     /// `gamma_m2_s` (index `b * panels + k`): the implicit near-wake solve of the driven wake
     /// corrects what it shed. Only the strengths change; the markers stay where the step put
@@ -150,23 +132,31 @@ impl FreeWake {
                 self.steps
             )));
         }
-        let search = self.rollup_panels();
-        let mut gmax = 0.0f64;
+        self.gamma_bound.copy_from_slice(gamma_m2_s);
+        let gmax = self.roll_up_bound();
         for b in 0..nb {
-            let r = b * np..(b + 1) * np;
-            self.gamma_bound[r.clone()].copy_from_slice(&gamma_m2_s[r.clone()]);
-            let (rolled, _) = lifting::roll_up(&self.gamma_bound[r.clone()], search);
-            self.gamma[r.clone()].copy_from_slice(&rolled);
             for k in 0..np {
                 self.ring[(b * np + k) * na] = if self.n_rollup == 0 {
                     self.gamma[b * np + k]
                 } else {
                     self.gamma_bound[b * np + k]
                 };
-                gmax = gmax.max(self.gamma_bound[b * np + k].abs());
             }
         }
         self.loads.gamma_max_m2_s = gmax;
         Ok(())
+    }
+
+    /// Roll up every blade's bound circulation into the rings it sheds (outboard of the peak,
+    /// the peak); returns the largest |bound circulation| (m^2/s).
+    fn roll_up_bound(&mut self) -> f64 {
+        let (nb, np) = (self.nb(), self.np());
+        let search = self.rollup_panels();
+        for b in 0..nb {
+            let r = b * np..(b + 1) * np;
+            let (rolled, _) = lifting::roll_up(&self.gamma_bound[r.clone()], search);
+            self.gamma[r].copy_from_slice(&rolled);
+        }
+        self.gamma_bound.iter().fold(0.0f64, |m, g| m.max(g.abs()))
     }
 }

@@ -108,8 +108,9 @@ impl FreeWake {
     }
 
     /// Velocity at the collocation points of blade b from unit rings of age 0 of the same blade
-    /// (bound segment + first trailed segments), `a[k * np + j]` (m/s per m^2/s).
-    pub(super) fn near_influence(&self, b: usize, colloc: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    /// (bound segment + first trailed segments), `a[k * np + j]` (m/s per m^2/s): the near wake of
+    /// the implicit circulation solve, here and in the driven wake (`crate::rotor::wake_inflow`).
+    pub fn near_wake_influence(&self, b: usize, colloc: &[[f64; 3]]) -> Vec<[f64; 3]> {
         let (nt, np, na) = (self.nt(), self.np(), self.n_age);
         let euler = self.opts.numerics.scheme == WakeScheme::Euler && self.steps > 0;
         let (pos, count) = if euler {
@@ -181,7 +182,7 @@ impl FreeWake {
                 .collect();
             let vi0 = &self.colloc_vel[b * np..(b + 1) * np];
             let a = if implicit {
-                self.near_influence(b, &colloc)
+                self.near_wake_influence(b, &colloc)
             } else {
                 vec![[0.0; 3]; np * np]
             };
