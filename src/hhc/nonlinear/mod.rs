@@ -64,6 +64,22 @@ pub enum NonlinearError {
         /// Time (s).
         t_s: f64,
     },
+    /// The identification experiment's step responses had not settled (and the options do not
+    /// allow it): the identified plant and its quasi-static gain would be uncertain.
+    #[error(
+        "the identification experiment did not settle: {}; raise the identification revolutions or allow an unsettled identification",
+        match settling {
+            Some(s) => format!("a step response's mean moved by {:.1} % over its last revolution (limit {:.0} %)", 100.0 * s, 100.0 * limit),
+            None => "its record is under two revolutions, so settling cannot be judged".to_string(),
+        }
+    )]
+    Unsettled {
+        /// The largest change of a step response's mean over the last revolution, as a fraction
+        /// of it (`None`: a record under two revolutions).
+        settling: Option<f64>,
+        /// The limit (fraction).
+        limit: f64,
+    },
 }
 
 impl From<InputError> for NonlinearError {

@@ -85,6 +85,9 @@ pub struct StudyOptions {
     pub noise: NoiseOptions,
     /// The controller runs.
     pub run: RunOptions,
+    /// Go on with an identification whose step responses have not settled ([`SETTLED`]) [false:
+    /// that is an error, [`NonlinearError::Unsettled`]].
+    pub allow_unsettled: bool,
 }
 
 impl Default for StudyOptions {
@@ -101,6 +104,7 @@ impl Default for StudyOptions {
             tune,
             noise: NoiseOptions::default(),
             run: RunOptions::default(),
+            allow_unsettled: false,
         }
     }
 }
@@ -208,6 +212,13 @@ pub fn study(
     let exp = run_experiment(&tr.rotor, tr.trim_m, &tr.conv, &opts.experiment, &mut |i| {
         progress(Stage::Experiment(i))
     })?;
+    let settling = exp.data.settling(exp.samples_per_rev());
+    if !opts.allow_unsettled && settling.is_none_or(|s| s.is_nan() || s > SETTLED) {
+        return Err(NonlinearError::Unsettled {
+            settling,
+            limit: SETTLED,
+        });
+    }
     let (plant, _) = exp.plant(
         &opts.method,
         opts.order,
@@ -216,9 +227,7 @@ pub fn study(
             opts.method, opts.order
         ),
     )?;
-    progress(Stage::Design {
-        settling: exp.data.settling(exp.samples_per_rev()),
-    });
+    progress(Stage::Design { settling });
     let t_rev = 2.0 * std::f64::consts::PI / exp.omega_rad_s;
     let problem = LqgProblem::from_plant(&plant, t_rev)?;
     let est = lqg::kalman(&problem, &opts.noise)?;

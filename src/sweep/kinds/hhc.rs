@@ -7,9 +7,12 @@
 //! brackets): `condition` [c8513], `dpsi_deg` [2], `max_trim_revs` [40], `amplitude_deg`
 //! (identification step) [0.5], `identify_revs` [10], `order` (reduced plant) [12], `ga_pop` [256],
 //! `ga_gens` [40], `control_revs` (most revolutions of a controller run; each stops once steady)
-//! [40], `steady_tol` [0.002], `alpha_max_log10` [3] and `beta_min_log10` [-3] (bounds of the
+//! [40], `steady_tol` [0.005], `alpha_max_log10` [0] and `beta_min_log10` [-2] (bounds of the
 //! GA's log10 alpha and log10 beta genes: with both, alpha / beta <= 10^(alpha_max - beta_min)
-//! bounds how aggressive a design can be). The case folder gets `plant/`, `design/`,
+//! bounds how aggressive a design can be; the defaults are the main job's, no design more
+//! aggressive than the uniform weights, since unbounded designs destabilized the rotor),
+//! `allow_unsettled` [false] (an identification whose step responses still move by more than 5 %
+//! over their last revolution fails the case unless this is true). The case folder gets `plant/`, `design/`,
 //! `hhc_summary.csv` (`controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg`),
 //! `hhc_blade_loads.csv`, time histories and plots. Results: the baseline N/rev amplitudes of the
 //! six hub loads and the largest peak-to-peak pitch-link and damper force over the blades; per
@@ -58,6 +61,8 @@ struct Settings {
     alpha_max_log10: f64,
     #[serde(default = "default_beta_min")]
     beta_min_log10: f64,
+    #[serde(default)]
+    allow_unsettled: bool,
 }
 
 fn default_amplitude() -> f64 {
@@ -79,13 +84,13 @@ fn default_control_revs() -> usize {
     40
 }
 fn default_alpha_max() -> f64 {
-    3.0
+    0.0
 }
 fn default_beta_min() -> f64 {
-    -3.0
+    -2.0
 }
 fn default_steady_tol() -> f64 {
-    0.002
+    0.005
 }
 
 /// Controllers in the order the study runs them.
@@ -122,6 +127,7 @@ fn options(case: &CaseInput) -> Result<StudyOptions, InputError> {
     o.experiment.revs = s.identify_revs;
     o.run.revs = s.control_revs;
     o.run.steady_tol = s.steady_tol;
+    o.allow_unsettled = s.allow_unsettled;
     o.tune.ga.population = s.ga_pop;
     o.tune.ga.generations = s.ga_gens;
     let (lo, hi) = (o.tune.ga.lower[0], o.tune.ga.upper[0]);
