@@ -52,6 +52,13 @@ pub struct ControlArgs {
     /// fraction of its baseline amplitude, in [0, 1) (0: run all --revs).
     #[arg(long, default_value_t = 0.002)]
     pub steady_tol: f64,
+    /// Steady criterion: the same change as a fraction of the component's present amplitude, in
+    /// [0, 1] (0: this bound left out).
+    #[arg(long, default_value_t = 0.05)]
+    pub steady_rel_tol: f64,
+    /// Revolutions of quiet checks after the first two before a run counts as steady.
+    #[arg(long, default_value_t = 4)]
+    pub steady_hold_revs: usize,
     /// Ramp of each input change (fraction of a revolution, 0..1).
     #[arg(long, default_value_t = 0.25)]
     pub ramp_revs: f64,
@@ -100,6 +107,8 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
     let opts = RunOptions {
         revs: a.revs,
         steady_tol: a.steady_tol,
+        steady_rel_tol: a.steady_rel_tol,
+        steady_hold_revs: a.steady_hold_revs,
         ramp_revs: a.ramp_revs,
         sampling: Sampling::PerRevolution,
         meas_noise_rel: a.meas_noise,
@@ -110,7 +119,7 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
     };
     opts.validate().map_err(|e| {
         bad_input(format!(
-            "--revs/--steady-tol/--ramp-revs/--meas-noise/--update-every-revs: {e}"
+            "--revs/--steady-tol/--steady-rel-tol/--steady-hold-revs/--ramp-revs/--meas-noise/--update-every-revs: {e}"
         ))
     })?;
     let (dmeta, compensator) = read_design(&a.design)?;

@@ -13,10 +13,15 @@
 //!
 //! Every run goes **until steady**: at every check (each revolution; for the T-matrix each
 //! update) the N/rev outputs of the revolution just completed are compared with those of the
-//! previous check, and the run stops when, at two checks in a row, every component (fz, mx, my:
-//! the vector change of its cosine/sine pair) moved by less than `steady_tol` of its baseline
-//! amplitude — the reduction then moves by less than `100 steady_tol` percentage points a check.
-//! A run that reaches `revs` without that is reported as not steady (a finding, not an error).
+//! previous check. A check is quiet when every component (fz, mx, my: the vector change of its
+//! cosine/sine pair) moved by less than `steady_tol` of its baseline amplitude — the reduction
+//! then moves by less than `100 steady_tol` percentage points a check — and by less than
+//! `steady_rel_tol` of its present amplitude (the residual itself moves by less than that
+//! fraction: at a 99 % reduction the first bound alone would let the residual move by half of
+//! itself). The run is steady after two quiet checks in a row and `steady_hold_revs` more
+//! revolutions of quiet checks, the controller acting throughout: it shows that it stays. A quiet
+//! run broken by a check that is not starts counting again; a run that reaches `revs` first is
+//! reported as not steady (a finding, not an error).
 //!
 //! Every run records its baseline revolution (before any HHC), the samples `(t, y, u,
 //! strokes)`, and the last revolution's hub loads; the summary compares the N/rev amplitudes of
@@ -41,6 +46,11 @@ pub struct RunOptions {
     /// Steady criterion (module docs): largest change of a component's N/rev pair between two
     /// checks, fraction of its baseline amplitude, in [0, 1); 0 runs all `revs` [0.002].
     pub steady_tol: f64,
+    /// Steady criterion: largest change of a component's N/rev pair between two checks, fraction
+    /// of its present amplitude, in [0, 1]; 0 leaves this bound out [0.05].
+    pub steady_rel_tol: f64,
+    /// Revolutions of quiet checks after the first two before a run counts as steady [4].
+    pub steady_hold_revs: usize,
     /// Ramp of every input change, fraction of a revolution in [0, 1] [0.25].
     pub ramp_revs: f64,
     /// Sampling of the closed-loop compensator (its sample time must match) [per revolution].
@@ -63,6 +73,8 @@ impl Default for RunOptions {
         Self {
             revs: 40,
             steady_tol: 0.002,
+            steady_rel_tol: 0.05,
+            steady_hold_revs: 4,
             ramp_revs: 0.25,
             sampling: Sampling::PerRevolution,
             meas_noise_rel: 0.0,
@@ -89,6 +101,13 @@ impl RunOptions {
                 "steady_tol",
                 self.steady_tol.to_string(),
                 "must be in [0, 1)",
+            );
+        }
+        if !(0.0..=1.0).contains(&self.steady_rel_tol) {
+            return bad(
+                "steady_rel_tol",
+                self.steady_rel_tol.to_string(),
+                "must be in [0, 1]",
             );
         }
         if !(self.meas_noise_rel.is_finite() && self.meas_noise_rel >= 0.0) {
@@ -191,16 +210,15 @@ impl ControlRun {
     }
 }
 
-/// Largest change between two N/rev output vectors over the components fz, mx, my: the vector
-/// change of each cosine/sine pair, divided by that component's baseline amplitude.
-fn steady_change(y: &[f64; 6], prev: &[f64; 6], baseline: &[f64; 6]) -> f64 {
-    let base = amplitudes(baseline);
-    (0..3)
-        .map(|c| {
-            let d = (y[2 * c] - prev[2 * c]).hypot(y[2 * c + 1] - prev[2 * c + 1]);
-            d / base[c].max(f64::MIN_POSITIVE)
-        })
-        .fold(0.0, f64::max)
+/// Whether a check is quiet (module docs): for each of fz, mx, my the vector change of its
+/// cosine/sine pair from `prev` to `y` is under `tol` of its baseline amplitude and, with `rel_tol
+/// > 0`, under `rel_tol` of its amplitude in `y`.
+fn quiet_check(y: &[f64; 6], prev: &[f64; 6], baseline: &[f64; 6], tol: f64, rel_tol: f64) -> bool {
+    let (base, now) = (amplitudes(baseline), amplitudes(y));
+    (0..3).all(|c| {
+        let d = (y[2 * c] - prev[2 * c]).hypot(y[2 * c + 1] - prev[2 * c + 1]);
+        d < tol * base[c] && (rel_tol == 0.0 || d < rel_tol * now[c])
+    })
 }
 
 /// A standard normal deviate (Box-Muller).
@@ -277,6 +295,8 @@ pub fn run_controller<R: HhcRotor>(
     let mut prev_check = baseline_y;
     let mut quiet = 0;
     let mut steady = false;
+    // quiet checks in a row that make a run steady: two, then the hold
+    let needed = 2 + (opts.steady_hold_revs * m).div_ceil(check_every);
     let mut k_end = 0;
     for k in 0..=total {
         let t = rotor.t_s();
@@ -286,13 +306,19 @@ pub fn run_controller<R: HhcRotor>(
         }
         if k > 0 && k % check_every == 0 && opts.steady_tol > 0.0 {
             let y = out.y();
-            quiet = if steady_change(&y, &prev_check, &baseline_y) < opts.steady_tol {
+            quiet = if quiet_check(
+                &y,
+                &prev_check,
+                &baseline_y,
+                opts.steady_tol,
+                opts.steady_rel_tol,
+            ) {
                 quiet + 1
             } else {
                 0
             };
             prev_check = y;
-            steady = quiet >= 2;
+            steady = quiet >= needed;
         }
         if k % ns == 0 || steady {
             let y = out.y();

@@ -221,8 +221,9 @@ fn t_matrix_run(r: &QuasiStaticRotor, p: &LqgProblem, opts: &RunOptions) -> Cont
 
 /// Until steady: the T-matrix's error shrinks by 0.3 per update, so once two updates in a row
 /// moved every component by less than `tol` of its baseline amplitude, what is left to the
-/// optimum is at most 0.3 / 0.7 of the last move (below `tol`); the run stops there, long
-/// before its limit, and the open loop (one ramped input) stops within a few revolutions.
+/// optimum is at most 0.3 / 0.7 of the last move (below `tol`); the run stops there (after the
+/// hold of `steady_hold_revs`), long before its limit, and the open loop (one ramped input) stops
+/// within a few revolutions plus the hold.
 #[test]
 fn runs_stop_once_steady_within_the_tolerance() {
     let r = rotor();
@@ -256,7 +257,12 @@ fn runs_stop_once_steady_within_the_tolerance() {
         "{t_end}"
     );
     let ol = run_controller(&r, TRIM, &conv(), open_loop(&p, &weights()).unwrap(), &opts).unwrap();
-    assert!(ol.steady && ol.revs <= 4, "open loop: {} revs", ol.revs);
+    // one ramped input: quiet from its second revolution on, then the hold
+    assert!(
+        ol.steady && ol.revs <= 4 + opts.steady_hold_revs,
+        "open loop: {} revs",
+        ol.revs
+    );
     check_run(&ol, &d.u_opt, &d.y_opt, 1e-9);
 }
 
@@ -280,4 +286,41 @@ fn compensator_sample_time_mismatch_is_input_error() {
         NonlinearError::Input(ie) => assert!(ie.0.contains("sample time"), "{ie}"),
         other => panic!("not an input error: {other}"),
     }
+}
+
+/// The steady check against the residual: at a 99 % reduction (residual amplitude 1 % of the
+/// baseline), a move of 0.4 % of the baseline passes the baseline bound (0.5 %) but is 40 % of
+/// the residual, so the check is not quiet with `steady_rel_tol` 0.05 and is without it; a move
+/// of 0.04 % of the baseline (4 % of the residual) is quiet under both.
+#[test]
+fn steady_check_compares_the_change_with_the_residual() {
+    let baseline = [1000.0, 0.0, 0.0, 800.0, 600.0, 0.0];
+    let residual = [10.0, 0.0, 0.0, 8.0, 6.0, 0.0];
+    let moved = |d: f64| {
+        let mut y = residual;
+        y[0] += d * 1000.0;
+        y
+    };
+    assert!(quiet_check(&moved(0.004), &residual, &baseline, 0.005, 0.0));
+    assert!(!quiet_check(
+        &moved(0.004),
+        &residual,
+        &baseline,
+        0.005,
+        0.05
+    ));
+    assert!(quiet_check(
+        &moved(0.0004),
+        &residual,
+        &baseline,
+        0.005,
+        0.05
+    ));
+    assert!(!quiet_check(
+        &moved(0.006),
+        &residual,
+        &baseline,
+        0.005,
+        0.0
+    ));
 }

@@ -7,7 +7,9 @@
 //! brackets): `condition` [c8513], `dpsi_deg` [2], `max_trim_revs` [40], `amplitude_deg`
 //! (identification step) [0.5], `identify_revs` [10], `order` (reduced plant) [12], `ga_pop` [256],
 //! `ga_gens` [40], `control_revs` (most revolutions of a controller run; each stops once steady)
-//! [40], `steady_tol` [0.005], `alpha_max_log10` [0] and `beta_min_log10` [-2] (bounds of the
+//! [40], `steady_tol` [0.005], `steady_rel_tol` [0.05] and `steady_hold_revs` [4] (the steady
+//! criterion of [`crate::hhc::nonlinear::control`]: changes against the baseline and against the
+//! present residual, then the hold), `alpha_max_log10` [0] and `beta_min_log10` [-2] (bounds of the
 //! GA's log10 alpha and log10 beta genes: with both, alpha / beta <= 10^(alpha_max - beta_min)
 //! bounds how aggressive a design can be; the defaults are the main job's, no design more
 //! aggressive than the uniform weights, since unbounded designs destabilized the rotor),
@@ -63,6 +65,10 @@ struct Settings {
     beta_min_log10: f64,
     #[serde(default)]
     allow_unsettled: bool,
+    #[serde(default = "default_steady_rel_tol")]
+    steady_rel_tol: f64,
+    #[serde(default = "default_steady_hold_revs")]
+    steady_hold_revs: usize,
 }
 
 fn default_amplitude() -> f64 {
@@ -91,6 +97,12 @@ fn default_beta_min() -> f64 {
 }
 fn default_steady_tol() -> f64 {
     0.005
+}
+fn default_steady_rel_tol() -> f64 {
+    0.05
+}
+fn default_steady_hold_revs() -> usize {
+    4
 }
 
 /// Controllers in the order the study runs them.
@@ -127,6 +139,8 @@ fn options(case: &CaseInput) -> Result<StudyOptions, InputError> {
     o.experiment.revs = s.identify_revs;
     o.run.revs = s.control_revs;
     o.run.steady_tol = s.steady_tol;
+    o.run.steady_rel_tol = s.steady_rel_tol;
+    o.run.steady_hold_revs = s.steady_hold_revs;
     o.allow_unsettled = s.allow_unsettled;
     o.tune.ga.population = s.ga_pop;
     o.tune.ga.generations = s.ga_gens;
