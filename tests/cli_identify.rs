@@ -54,9 +54,12 @@ fn write_responses(dir: &Path) {
 fn worst_fit(out: &Path) -> f64 {
     let text = std::fs::read_to_string(out.join("fit.csv")).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("model,input,output,nrmse_fit_pct"));
+    assert_eq!(
+        lines.next(),
+        Some("model,input,output,nrmse_fit_pct,rms_residual")
+    );
     lines
-        .map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap())
+        .map(|l| l.split(',').nth(3).unwrap().parse::<f64>().unwrap())
         .fold(f64::INFINITY, f64::min)
 }
 

@@ -9,7 +9,8 @@
 
 use hhc::error::bad_input;
 use hhc::hhc::lqg::{read_design, LqgProblem};
-use hhc::hhc::nonlinear::control::{self, run_controller, Controller, RunOptions};
+use hhc::hhc::nonlinear::control::{self, run_controller, Controller, RunOptions, TrimHold};
+use hhc::hhc::nonlinear::noise::SensorNoise;
 use hhc::hhc::nonlinear::output::{summary_table, write_runs};
 use hhc::hhc::nonlinear::study::trimmed_rotor;
 use hhc::hhc::nonlinear::Sampling;
@@ -62,12 +63,21 @@ pub struct ControlArgs {
     /// Ramp of each input change (fraction of a revolution, 0..1).
     #[arg(long, default_value_t = 0.25)]
     pub ramp_revs: f64,
-    /// Closed loop: measurement noise of the harmonics (fraction of y_max, >= 0).
+    /// Sensor noise on the measured hub loads, seen by every controller: the standard deviation
+    /// of each measured N/rev coefficient as a fraction of its baseline N/rev amplitude, in
+    /// [0, 10] (0: noise-free).
     #[arg(long, default_value_t = 0.0)]
-    pub meas_noise: f64,
-    /// Seed of the measurement noise.
+    pub sensor_noise: f64,
+    /// Seed of the sensor noise.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Hold the trim while HHC runs: after each revolution a damped Newton step of the trim
+    /// strokes (the trim autopilot's Jacobian) back to the baseline's mean thrust and hub moments.
+    #[arg(long)]
+    pub hold_trim: bool,
+    /// Relaxation of the trim hold's steps, in (0, 1].
+    #[arg(long, default_value_t = 0.5)]
+    pub hold_trim_relax: f64,
     /// T-matrix: start from the plant's dc gain even when the plant folder has a measured
     /// quasi-static gain (quasi_static_gain.mtx, used by default).
     #[arg(long)]
@@ -104,22 +114,31 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
             )));
         }
     }
-    let opts = RunOptions {
+    let mut opts = RunOptions {
         revs: a.revs,
         steady_tol: a.steady_tol,
         steady_rel_tol: a.steady_rel_tol,
         steady_hold_revs: a.steady_hold_revs,
         ramp_revs: a.ramp_revs,
         sampling: Sampling::PerRevolution,
-        meas_noise_rel: a.meas_noise,
-        seed: a.seed,
+        noise: SensorNoise {
+            level: a.sensor_noise,
+            seed: a.seed,
+        },
         tm_update_every_revs: a.update_every_revs,
         tm_relax: a.relax,
         tm_rls_forgetting: a.rls_forgetting,
+        hold_trim: None,
     };
+    if !(a.hold_trim_relax > 0.0 && a.hold_trim_relax <= 1.0) {
+        return Err(bad_input(format!(
+            "--hold-trim-relax {}: must be in (0, 1]",
+            a.hold_trim_relax
+        )));
+    }
     opts.validate().map_err(|e| {
         bad_input(format!(
-            "--revs/--steady-tol/--steady-rel-tol/--steady-hold-revs/--ramp-revs/--meas-noise/--update-every-revs: {e}"
+            "--revs/--steady-tol/--steady-rel-tol/--steady-hold-revs/--ramp-revs/--sensor-noise/--update-every-revs: {e}"
         ))
     })?;
     let (dmeta, compensator) = read_design(&a.design)?;
@@ -174,10 +193,7 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
         controllers.push(control::open_loop(&problem, &dmeta.weights)?);
     }
     if matches!(a.mode, Mode::ClosedLoop | Mode::All) {
-        controllers.push(Controller::ClosedLoop {
-            compensator,
-            y_max: plant.meta.y_max,
-        });
+        controllers.push(Controller::ClosedLoop { compensator });
     }
     if matches!(a.mode, Mode::TMatrix | Mode::All) {
         let measured = plant.quasi_static.as_ref().filter(|_| !a.t_from_model);
@@ -191,6 +207,12 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
     let t0 = std::time::Instant::now();
     let mut progress = super::rotor::print_trim_progress(t0);
     let tr = trimmed_rotor(&m, &cond, a.rotor.dpsi_deg, a.max_trim_revs, &mut progress)?;
+    if a.hold_trim {
+        opts.hold_trim = Some(TrimHold {
+            jacobian: tr.jacobian,
+            relax: a.hold_trim_relax,
+        });
+    }
     let mut runs = Vec::new();
     for c in controllers {
         let name = c.name();

@@ -1,4 +1,5 @@
-//! `hhc identify [--model uh60a] [--condition c8513] [--amplitude-deg 0.5] [--revs R] --out DIR`:
+//! `hhc identify [--model uh60a] [--condition c8513] [--amplitude-deg 0.5] [--revs R]
+//! [--sensor-noise L --seed S --repeats K] --out DIR`:
 //! identify the HHC plant from the trimmed nonlinear rotor (the experiment of
 //! `hhc::hhc::nonlinear::experiment`: a baseline and one step per input, responses sampled every
 //! time step); or `hhc identify --from-responses DIR --out DIR` from step-response CSVs (so that
@@ -22,6 +23,7 @@ use hhc::hhc::identify::fit::{write_identification, OUTPUT_UNITS};
 use hhc::hhc::identify::tfest::TfestOptions;
 use hhc::hhc::identify::{identify, IdentError, Method, StepData};
 use hhc::hhc::nonlinear::experiment::{run_experiment, ExperimentOptions, MAX_AMPLITUDE_DEG};
+use hhc::hhc::nonlinear::noise::SensorNoise;
 use hhc::hhc::nonlinear::study::trimmed_rotor;
 use hhc::hhc::plant::{Plant, PlantMeta};
 use hhc::hhc::{INPUT_NAMES, OUTPUT_NAMES};
@@ -43,7 +45,7 @@ pub enum IdentMethod {
 #[derive(clap::Args, Debug)]
 pub struct IdentifyArgs {
     /// Folder with responses.toml and step_<input>.csv (instead of running the rotor).
-    #[arg(long, conflicts_with_all = ["model", "condition", "amplitude_deg", "revs"])]
+    #[arg(long, conflicts_with_all = ["model", "condition", "amplitude_deg", "revs", "sensor_noise", "repeats"])]
     pub from_responses: Option<PathBuf>,
     /// Rotor: the embedded `uh60a` or a rotor file.
     #[arg(long)]
@@ -57,6 +59,16 @@ pub struct IdentifyArgs {
     /// Revolutions recorded per step run (>= 2) [10].
     #[arg(long)]
     pub revs: Option<usize>,
+    /// Sensor noise on the measured hub loads: standard deviation of each measured N/rev
+    /// coefficient as a fraction of its baseline N/rev amplitude, in [0, 10] [0].
+    #[arg(long)]
+    pub sensor_noise: Option<f64>,
+    /// Seed of the sensor noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Repeats of the experiment averaged (1..=100) [1].
+    #[arg(long)]
+    pub repeats: Option<usize>,
     /// Azimuth step of the rotor (deg); must divide 360.
     #[arg(long, default_value_t = 2.0)]
     pub dpsi_deg: f64,
@@ -275,11 +287,20 @@ fn run_rotor(a: &IdentifyArgs, method: &Method) -> anyhow::Result<i32> {
     let condition = a.condition.clone().unwrap_or_else(|| "c8513".into());
     let m = super::rotor::load_model(&model, None)?;
     let cond = Condition::load(&condition)?;
+    let noise = a.sensor_noise.unwrap_or(0.0);
+    let repeats = a.repeats.unwrap_or(1);
     let opts = ExperimentOptions {
         amplitude_rad: amp.to_radians(),
         revs,
+        noise: SensorNoise {
+            level: noise,
+            seed: a.seed,
+        },
+        repeats,
         ..ExperimentOptions::default()
     };
+    opts.validate()
+        .map_err(|e| bad_input(format!("--sensor-noise / --repeats: {e}")))?;
     let t0 = std::time::Instant::now();
     let mut progress = super::rotor::print_trim_progress(t0);
     let tr = trimmed_rotor(&m, &cond, a.dpsi_deg, a.max_trim_revs, &mut progress)?;
@@ -296,8 +317,8 @@ fn run_rotor(a: &IdentifyArgs, method: &Method) -> anyhow::Result<i32> {
     })?;
     let source = format!(
         "hhc identify --model {model} --condition {condition} --amplitude-deg {amp} --revs {revs} \
-         --method {:?} --order {}",
-        a.method, a.order
+         --sensor-noise {noise} --seed {} --repeats {repeats} --method {:?} --order {}",
+        a.seed, a.method, a.order
     );
     let (plant, _) = exp.plant(method, a.order, source)?;
     let report = write_identification(&a.out, &plant, &exp.data)?;

@@ -8,7 +8,7 @@
 //! Files ([`write_identification`]):
 //! ```text
 //! DIR/plant.toml, DIR/full/*.mtx, DIR/reduced/*.mtx   the plant folder (super::super::plant)
-//! DIR/fit.csv            model,input,output,nrmse_fit_pct
+//! DIR/fit.csv            model,input,output,nrmse_fit_pct,rms_residual (output unit)
 //! DIR/authority.csv      input,output,dc_gain_full_per_rad,dc_gain_reduced_per_rad,measured_final_per_rad
 //! DIR/step_<input>.csv   t_s, then <output>_<unit>_{measured,full,reduced} per output
 //! DIR/step_<input>.svg   one panel per output: measured, full, reduced
@@ -52,6 +52,9 @@ pub struct FitRow {
     pub output: usize,
     /// NRMSE fit (%).
     pub nrmse_fit_pct: f64,
+    /// Root-mean-square residual `||y - y^|| / sqrt(samples)` (the output's unit): with sensor
+    /// noise, at best the noise's standard deviation in the response.
+    pub rms_residual: f64,
 }
 
 /// Fit of each model on each channel, and the models' simulated step responses.
@@ -74,6 +77,35 @@ impl FitReport {
     }
 }
 
+impl FitReport {
+    /// One fit (%) of model `label` over every channel of `data` at once: the NRMSE fit of all
+    /// responses stacked, each output divided by its `scale` (e.g. the plant's `y_max`) so that
+    /// forces and moments count alike. Unlike [`Self::worst`], a channel with almost no response
+    /// (whose own fit can be far below zero on rounding-size errors) weighs as little as it
+    /// moves. NaN for an unknown label.
+    pub fn overall(&self, label: &str, data: &StepData, scale: &[f64]) -> f64 {
+        let Some((_, sim)) = self.simulated.iter().find(|(l, _)| l == label) else {
+            return f64::NAN;
+        };
+        let (mut err, mut spread) = (0.0, 0.0);
+        for (y, yh) in data.y.iter().zip(&sim.y) {
+            for i in 0..y.ncols() {
+                let s = scale.get(i).copied().unwrap_or(1.0);
+                let mean = y.column(i).mean();
+                for k in 0..y.nrows() {
+                    err += ((y[(k, i)] - yh[(k, i)]) / s).powi(2);
+                    spread += ((y[(k, i)] - mean) / s).powi(2);
+                }
+            }
+        }
+        if spread > 0.0 {
+            100.0 * (1.0 - (err / spread).sqrt())
+        } else {
+            f64::NAN
+        }
+    }
+}
+
 /// Simulate each model's step responses and score them against `data`.
 pub fn fit_report(
     data: &StepData,
@@ -92,6 +124,9 @@ pub fn fit_report(
                     input: j,
                     output: i,
                     nrmse_fit_pct: nrmse_fit_pct(&y, &yh),
+                    rms_residual: (y.iter().zip(&yh).map(|(a, b)| (a - b).powi(2)).sum::<f64>()
+                        / y.len().max(1) as f64)
+                        .sqrt(),
                 });
             }
         }
@@ -122,12 +157,16 @@ pub fn write_identification(
     std::fs::create_dir_all(dir)?;
     plant.write(dir)?;
     write_atomic(dir.join("fit.csv"), |w| {
-        writeln!(w, "model,input,output,nrmse_fit_pct")?;
+        writeln!(w, "model,input,output,nrmse_fit_pct,rms_residual")?;
         for r in &report.rows {
             writeln!(
                 w,
-                "{},{},{},{:.6}",
-                r.model, INPUT_NAMES[r.input], OUTPUT_NAMES[r.output], r.nrmse_fit_pct
+                "{},{},{},{:.6},{:.6e}",
+                r.model,
+                INPUT_NAMES[r.input],
+                OUTPUT_NAMES[r.output],
+                r.nrmse_fit_pct,
+                r.rms_residual
             )?;
         }
         Ok(())

@@ -5,8 +5,7 @@
 //!   weights (eqs. 3.9-3.11) and `y0` the baseline measured over the revolution before `t = 0`,
 //!   ramped on at `t = 0` and held;
 //! - **closed loop**: the design's discrete LQG compensator ([`Compensator`]) reads the filtered
-//!   harmonics (optionally with Gaussian measurement noise) at every sample and its output is
-//!   ramped on over the actuator's ramp time;
+//!   harmonics at every sample and its output is ramped on over the actuator's ramp time;
 //! - **T-matrix** ([`TMatrixController`], Johnson 1982): a relaxed update of
 //!   `u* = -(T'W_z T + W_u)^-1 T'W_z z0` every `tm_update_every_revs` revolutions, with
 //!   `T` = the identified dc gain, `W_z = Q`, `W_u = R`, recursive least squares optional.
@@ -23,10 +22,16 @@
 //! run broken by a check that is not starts counting again; a run that reaches `revs` first is
 //! reported as not steady (a finding, not an error).
 //!
+//! With sensor noise ([`super::noise`]) every controller acts on the measured harmonics (the
+//! open loop on the one baseline measurement it takes). The steady check, the samples' `y` and the
+//! summary's reductions use the noise-free harmonics: they judge the rotor's vibration, not the
+//! sensor's reading of it (each sample also keeps what was measured).
+//!
 //! Every run records its baseline revolution (before any HHC), the samples `(t, y, u,
 //! strokes)`, and the last revolution's hub loads; the summary compares the N/rev amplitudes of
 //! fz, mx, my before and after.
 
+use super::noise::{controller_stream, SensorNoise};
 use super::{
     amplitudes, max_pair_amplitude_rad, step_loop, Actuator, HarmonicOutputs, HhcRotor,
     NonlinearError, Sampling,
@@ -36,7 +41,46 @@ use crate::hhc::conversion::HhcConversion;
 use crate::hhc::lqg::{Compensator, LqgProblem, Weights};
 use crate::hhc::tmatrix::TMatrixController;
 use nalgebra::{DMatrix, DVector};
-use rand::{Rng, SeedableRng};
+
+/// Holding the trim while HHC runs: after every revolution under control, the trim strokes take
+/// a damped Newton step `trim <- trim - relax J^-1 (m - m0)` toward the baseline revolution's
+/// means `m0` of `[fz, mx, my]` (thrust and hub moments), `m` those of the revolution just
+/// completed, `J` the trim autopilot's Jacobian at trim (as the autopilot, [`crate::rotor::trim`],
+/// but about the trimmed state rather than the targets, so the hold keeps what the trim reached).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimHold {
+    /// `J = d[fz, mx, my]/d[F, L, A]` (N/m, N m/m), rows fz, mx, my.
+    pub jacobian: [[f64; 3]; 3],
+    /// Relaxation of each step in (0, 1] [0.5].
+    pub relax: f64,
+}
+
+impl TrimHold {
+    /// `J^-1` after checking the values.
+    fn inverse(&self) -> Result<nalgebra::Matrix3<f64>, InputError> {
+        if !(self.relax > 0.0 && self.relax <= 1.0) {
+            return Err(InputError(format!(
+                "hold_trim relax = {}: must be in (0, 1]",
+                self.relax
+            )));
+        }
+        let j = nalgebra::Matrix3::from_fn(|r, c| self.jacobian[r][c]);
+        j.try_inverse()
+            .filter(|m| m.iter().all(|v| v.is_finite()))
+            .ok_or_else(|| {
+                InputError(format!(
+                    "hold_trim: the trim Jacobian {:?} is singular or not finite",
+                    self.jacobian
+                ))
+            })
+    }
+}
+
+/// Mean of hub components fz, mx, my over a recorded revolution.
+fn mean_targets(rev: &[(f64, [f64; 6])]) -> nalgebra::Vector3<f64> {
+    let n = rev.len().max(1) as f64;
+    nalgebra::Vector3::from_fn(|i, _| rev.iter().map(|(_, h)| h[2 + i]).sum::<f64>() / n)
+}
 
 /// Options of a controller run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,17 +99,17 @@ pub struct RunOptions {
     pub ramp_revs: f64,
     /// Sampling of the closed-loop compensator (its sample time must match) [per revolution].
     pub sampling: Sampling,
-    /// Closed loop: measurement noise, standard deviation per sample as a fraction of `y_max`
-    /// (>= 0) [0].
-    pub meas_noise_rel: f64,
-    /// Seed of the measurement noise.
-    pub seed: u64,
+    /// Sensor noise on the measured hub loads, seen by every controller [off]
+    /// ([`super::noise`]; each controller has its own stream).
+    pub noise: SensorNoise,
     /// T-matrix: revolutions between updates (>= 1) [2: one to settle, one for the filter].
     pub tm_update_every_revs: usize,
     /// T-matrix: relaxation in (0, 2) [0.7].
     pub tm_relax: f64,
     /// T-matrix: RLS forgetting factor in (0, 1] (None: T held) [None].
     pub tm_rls_forgetting: Option<f64>,
+    /// Hold the trim while HHC runs [None: the trim strokes stay as trimmed].
+    pub hold_trim: Option<TrimHold>,
 }
 
 impl Default for RunOptions {
@@ -77,11 +121,11 @@ impl Default for RunOptions {
             steady_hold_revs: 4,
             ramp_revs: 0.25,
             sampling: Sampling::PerRevolution,
-            meas_noise_rel: 0.0,
-            seed: 1,
+            noise: SensorNoise::default(),
             tm_update_every_revs: 2,
             tm_relax: 0.7,
             tm_rls_forgetting: None,
+            hold_trim: None,
         }
     }
 }
@@ -110,12 +154,9 @@ impl RunOptions {
                 "must be in [0, 1]",
             );
         }
-        if !(self.meas_noise_rel.is_finite() && self.meas_noise_rel >= 0.0) {
-            return bad(
-                "meas_noise_rel",
-                self.meas_noise_rel.to_string(),
-                "must be finite and >= 0",
-            );
+        self.noise.validate("sensor_noise")?;
+        if let Some(h) = &self.hold_trim {
+            h.inverse()?;
         }
         if self.tm_update_every_revs == 0 {
             return bad("tm_update_every_revs", "0".into(), "must be >= 1");
@@ -133,12 +174,10 @@ pub enum Controller {
         /// `K`, 6 x 6.
         gain: DMatrix<f64>,
     },
-    /// Closed-loop compensator with the output normalization used for the noise.
+    /// Closed-loop compensator.
     ClosedLoop {
         /// The discrete compensator (state reset at the start).
         compensator: Compensator,
-        /// `y_max` (N, N m) of the plant.
-        y_max: [f64; 6],
     },
     /// T-matrix controller (started at `u = 0`).
     TMatrix(TMatrixController),
@@ -153,6 +192,15 @@ impl Controller {
             Controller::TMatrix(_) => "t-matrix",
         }
     }
+
+    /// Index of the controller's sensor stream ([`super::noise::controller_stream`]).
+    fn stream(&self) -> u64 {
+        controller_stream(match self {
+            Controller::OpenLoop { .. } => 0,
+            Controller::ClosedLoop { .. } => 1,
+            Controller::TMatrix(_) => 2,
+        })
+    }
 }
 
 /// One sample of a run.
@@ -160,8 +208,10 @@ impl Controller {
 pub struct Sample {
     /// Time from the start of control (s).
     pub t_s: f64,
-    /// Measured harmonics (N, N m), noise-free.
+    /// Harmonics of the hub loads (N, N m), noise-free.
     pub y: [f64; 6],
+    /// What the controller measured: `y` plus the sensor's noise (N, N m).
+    pub y_measured: [f64; 6],
     /// HHC input commanded from this sample on (rad).
     pub u_rad: [f64; 6],
     /// Servo strokes at this sample (m, F, L, A).
@@ -200,6 +250,8 @@ pub struct ControlRun {
     pub blades: usize,
     /// Whether the steady criterion was met (false: `revs` reached first, or no criterion).
     pub steady: bool,
+    /// The trim strokes at the end (m, F, L, A): as trimmed unless the trim was held.
+    pub trim_final_m: [f64; 3],
 }
 
 impl ControlRun {
@@ -219,13 +271,6 @@ fn quiet_check(y: &[f64; 6], prev: &[f64; 6], baseline: &[f64; 6], tol: f64, rel
         let d = (y[2 * c] - prev[2 * c]).hypot(y[2 * c + 1] - prev[2 * c + 1]);
         d < tol * base[c] && (rel_tol == 0.0 || d < rel_tol * now[c])
     })
-}
-
-/// A standard normal deviate (Box-Muller).
-fn normal(rng: &mut rand_chacha::ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
 fn finite(y: &[f64; 6], t_s: f64) -> Result<(), NonlinearError> {
@@ -264,6 +309,13 @@ pub fn run_controller<R: HhcRotor>(
     let t0 = rotor.t_s();
     let baseline_y = out.y();
     finite(&baseline_y, 0.0)?;
+    let sensor = opts.noise.sensor(
+        amplitudes(&baseline_y),
+        m,
+        rotor.blades(),
+        controller.stream(),
+    );
+    out.attach_sensor(sensor, rotor.psi_rad());
     let ns = opts.sampling.steps(m);
     let mut controller = controller;
     if let Controller::ClosedLoop { compensator, .. } = &mut controller {
@@ -278,7 +330,6 @@ pub fn run_controller<R: HhcRotor>(
         }
         compensator.reset();
     }
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(opts.seed);
     let mut samples = Vec::new();
     let mut max_hhc: f64 = 0.0;
     let mut last_rev = Vec::with_capacity(m);
@@ -286,6 +337,10 @@ pub fn run_controller<R: HhcRotor>(
     let mut last_blade_loads = Vec::with_capacity(m);
     let mut this_blade_loads = Vec::with_capacity(m);
     let total = opts.revs * m;
+    let hold = match &opts.hold_trim {
+        Some(h) => Some((h.inverse()?, h.relax, mean_targets(&baseline_rev))),
+        None => None,
+    };
     let mut strokes = act.strokes(t0);
     // the steady check: every revolution, for the T-matrix every update
     let check_every = match controller {
@@ -303,6 +358,11 @@ pub fn run_controller<R: HhcRotor>(
         if k > 0 && k % m == 0 {
             last_rev = std::mem::replace(&mut this_rev, Vec::with_capacity(m));
             last_blade_loads = std::mem::replace(&mut this_blade_loads, Vec::with_capacity(m));
+            if let Some((j_inv, relax, m0)) = &hold {
+                let step = -*relax * (j_inv * (mean_targets(&last_rev) - m0));
+                let trim = act.trim_m();
+                act.set_trim(std::array::from_fn(|i| trim[i] + step[i]))?;
+            }
         }
         if k > 0 && k % check_every == 0 && opts.steady_tol > 0.0 {
             let y = out.y();
@@ -323,22 +383,17 @@ pub fn run_controller<R: HhcRotor>(
         if k % ns == 0 || steady {
             let y = out.y();
             finite(&y, t - t0)?;
+            let ym = out.y_measured();
             let new_u: Option<[f64; 6]> = match &mut controller {
                 _ if steady => None,
                 Controller::OpenLoop { gain } => (k == 0).then(|| {
-                    let u = -(&*gain * DVector::from_column_slice(&y));
+                    let u = -(&*gain * DVector::from_column_slice(&ym));
                     std::array::from_fn(|i| u[i])
                 }),
-                Controller::ClosedLoop { compensator, y_max } => {
-                    let mut ym = y;
-                    for (v, s) in ym.iter_mut().zip(y_max.iter()) {
-                        *v += opts.meas_noise_rel * s * normal(&mut rng);
-                    }
-                    Some(compensator.step(&ym))
-                }
+                Controller::ClosedLoop { compensator } => Some(compensator.step(&ym)),
                 Controller::TMatrix(tm) => {
                     if k % (opts.tm_update_every_revs * m) == 0 {
-                        let u = tm.update(&DVector::from_column_slice(&y))?;
+                        let u = tm.update(&DVector::from_column_slice(&ym))?;
                         Some(std::array::from_fn(|i| u[i]))
                     } else {
                         None
@@ -358,6 +413,7 @@ pub fn run_controller<R: HhcRotor>(
             samples.push(Sample {
                 t_s: t - t0,
                 y,
+                y_measured: ym,
                 u_rad: act.target(),
                 strokes_m: strokes,
             });
@@ -387,6 +443,7 @@ pub fn run_controller<R: HhcRotor>(
         revs: k_end / m,
         blades: rotor.blades(),
         steady,
+        trim_final_m: act.trim_m(),
     })
 }
 
@@ -434,3 +491,7 @@ pub fn t_matrix(
 #[cfg(test)]
 #[path = "control_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "noise_tests.rs"]
+mod noise_tests;

@@ -14,9 +14,9 @@ use nalgebra::Matrix6;
 use std::f64::consts::PI;
 
 const OMEGA: f64 = 27.0;
-const TRIM: [f64; 3] = [0.10, 0.11, 0.12];
+pub(super) const TRIM: [f64; 3] = [0.10, 0.11, 0.12];
 
-fn conv() -> HhcConversion {
+pub(super) fn conv() -> HhcConversion {
     HhcConversion::new(SwashplateKinematics {
         k_cz_m_per_rad: 0.3444,
         radius_m: 0.21,
@@ -27,7 +27,7 @@ fn conv() -> HhcConversion {
 
 /// A coupled, well-conditioned gain with rotor-like magnitudes: about 1e5 N/rad on fz and
 /// 3e4 N m/rad on the moments.
-fn rotor() -> QuasiStaticRotor {
+pub(super) fn rotor() -> QuasiStaticRotor {
     let scale = [1.0e5, 1.0e5, 3.0e4, 3.0e4, 3.0e4, 3.0e4];
     let g = Matrix6::from_fn(|i, j| {
         let c = if i == j {
@@ -49,7 +49,7 @@ fn rotor() -> QuasiStaticRotor {
     )
 }
 
-fn problem(r: &QuasiStaticRotor) -> LqgProblem {
+pub(super) fn problem(r: &QuasiStaticRotor) -> LqgProblem {
     let t_rev = 2.0 * PI / OMEGA;
     let sys = r.exact_plant();
     let plant = Plant {
@@ -69,7 +69,7 @@ fn problem(r: &QuasiStaticRotor) -> LqgProblem {
     LqgProblem::from_plant(&plant, t_rev).unwrap()
 }
 
-fn weights() -> Weights {
+pub(super) fn weights() -> Weights {
     Weights {
         alpha: [1.0; 6],
         beta: [1e-2; 6],
@@ -187,7 +187,6 @@ fn closed_loop_lqg_settles_on_the_static_optimum() {
     };
     let ctrl = Controller::ClosedLoop {
         compensator: d.compensator.clone(),
-        y_max: p.y_max,
     };
     let run = run_controller(&r, TRIM, &conv(), ctrl, &opts).unwrap();
     check_run(&run, &d.u_opt, &d.y_opt, 1e-4);
@@ -279,7 +278,6 @@ fn compensator_sample_time_mismatch_is_input_error() {
     };
     let ctrl = Controller::ClosedLoop {
         compensator: d.compensator,
-        y_max: p.y_max,
     };
     let e = run_controller(&r, TRIM, &conv(), ctrl, &opts).unwrap_err();
     match e {
@@ -323,4 +321,71 @@ fn steady_check_compares_the_change_with_the_residual() {
         0.005,
         0.0
     ));
+}
+
+/// Holding the trim: on the test rotor whose mean loads respond to the mean strokes (`J_m`) and to
+/// the HHC input (`q |u|^2`), the open loop's input moves the last revolution's mean fz, mx, my
+/// by exactly `q |u|^2` without the hold; with it (the rotor's own `J_m`, relaxation 0.5: with the
+/// rotor's one-revolution delay the error obeys `e[k+1] = e[k] - 0.5 e[k-1]`, roots of modulus
+/// 0.71) the change is gone to 1e-3 of that after 30 revolutions, the trim strokes have moved by
+/// `-J_m^-1 q |u|^2`, and the N/rev result is the same to rounding (a mean stroke does not enter
+/// the N/rev demodulation).
+#[test]
+fn trim_hold_restores_the_mean_loads() {
+    use crate::hhc::nonlinear::output::mean_hub_change;
+    use nalgebra::{Matrix3, Vector3};
+    let jm = Matrix3::new(
+        2.0e6, 1.0e5, -1.0e5, 3.0e4, 8.0e5, 2.0e4, -2.0e4, 1.0e4, 9.0e5,
+    );
+    let q = [4.0e6, -2.0e6, 3.0e6];
+    let r = rotor().with_mean_response(jm, q);
+    let p = problem(&r);
+    let free = RunOptions {
+        revs: 30,
+        steady_tol: 0.0,
+        ..RunOptions::default()
+    };
+    let held = RunOptions {
+        hold_trim: Some(TrimHold {
+            jacobian: std::array::from_fn(|i| std::array::from_fn(|j| jm[(i, j)])),
+            relax: 0.5,
+        }),
+        ..free
+    };
+    let ctrl = open_loop(&p, &weights()).unwrap();
+    let a = run_controller(&r, TRIM, &conv(), ctrl.clone(), &free).unwrap();
+    let b = run_controller(&r, TRIM, &conv(), ctrl, &held).unwrap();
+    let u2 = a.u_final_rad.iter().map(|v| v * v).sum::<f64>();
+    let want = [100.0 * q[0] * u2 / r.mean[2], q[1] * u2, q[2] * u2];
+    let (da, db) = (mean_hub_change(&a), mean_hub_change(&b));
+    eprintln!("mean changes without the hold {da:?} (want {want:?}), with it {db:?}");
+    for i in 0..3 {
+        assert!(
+            (da[i] - want[i]).abs() < 1e-9 * want[i].abs(),
+            "{i}: {da:?}"
+        );
+        assert!(db[i].abs() < 1e-3 * want[i].abs(), "{i}: {db:?}");
+    }
+    let moved = Vector3::from_fn(|i, _| b.trim_final_m[i] - TRIM[i]);
+    let expect = -(jm.try_inverse().unwrap() * Vector3::from(q)) * u2;
+    assert!(
+        (moved - expect).norm() < 1e-3 * expect.norm(),
+        "{moved} vs {expect}"
+    );
+    assert_eq!(a.trim_final_m, TRIM);
+    for i in 0..6 {
+        assert!((a.controlled_y[i] - b.controlled_y[i]).abs() < 1e-9 * 1500.0);
+    }
+    // a singular Jacobian or a relaxation out of (0, 1] is bad input
+    let mut bad = held;
+    bad.hold_trim = Some(TrimHold {
+        jacobian: [[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 0.0, 1.0]],
+        relax: 0.5,
+    });
+    assert!(bad.validate().unwrap_err().0.contains("singular"));
+    bad.hold_trim = Some(TrimHold {
+        jacobian: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        relax: 1.5,
+    });
+    assert!(bad.validate().unwrap_err().0.contains("(0, 1]"));
 }

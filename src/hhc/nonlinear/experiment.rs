@@ -5,8 +5,18 @@
 //! harmonic outputs minus the baseline run's, sample by sample, are the step responses
 //! ([`StepData`]) that [`crate::hhc::identify::identify`] fits; subtracting the baseline run
 //! (not a constant) also removes what is left of the trim's transient.
+//!
+//! # Noise
+//! With sensor noise ([`super::noise`]), every run measures through its own sensor (its own
+//! stream), the baseline run's included, so a step response carries the noise of two runs. The
+//! experiment can be repeated (`repeats`) and the measured records averaged, which divides the
+//! noise's standard deviation by `sqrt(repeats)`. The noise does not act on the rotor (the
+//! experiment is open loop), so a repeat's rotor motion is the same to the bit as the first
+//! one's: the repeats share one march and differ in their sensors' streams, which is the same
+//! experiment at a fraction of the cost.
 
-use super::{step_loop, Actuator, HarmonicOutputs, HhcRotor, NonlinearError, Sampling};
+use super::noise::{experiment_stream, Sensor, SensorNoise};
+use super::{amplitudes, step_loop, Actuator, HarmonicOutputs, HhcRotor, NonlinearError, Sampling};
 use crate::error::InputError;
 use crate::hhc::conversion::HhcConversion;
 use crate::hhc::identify::{identify, Identified, Method, StepData};
@@ -31,7 +41,14 @@ pub struct ExperimentOptions {
     pub ramp_revs: f64,
     /// Sampling of the responses [per step: enough samples for the tfest fit].
     pub sampling: Sampling,
+    /// Sensor noise on the measured hub loads [off].
+    pub noise: SensorNoise,
+    /// Repeats of the experiment averaged, 1..=100 [1].
+    pub repeats: usize,
 }
+
+/// Most repeats of the experiment.
+pub const MAX_REPEATS: usize = 100;
 
 impl Default for ExperimentOptions {
     fn default() -> Self {
@@ -40,6 +57,8 @@ impl Default for ExperimentOptions {
             revs: 10,
             ramp_revs: 0.25,
             sampling: Sampling::PerStep,
+            noise: SensorNoise::default(),
+            repeats: 1,
         }
     }
 }
@@ -65,6 +84,13 @@ impl ExperimentOptions {
                 self.ramp_revs
             )));
         }
+        if !(1..=MAX_REPEATS).contains(&self.repeats) {
+            return Err(InputError(format!(
+                "identification repeats {}: must be in 1..={MAX_REPEATS}",
+                self.repeats
+            )));
+        }
+        self.noise.validate("identification sensor noise")?;
         Ok(())
     }
 }
@@ -72,8 +98,16 @@ impl ExperimentOptions {
 /// The experiment's data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Experiment {
-    /// Step responses, baseline removed (sample 0 at the step).
+    /// Step responses as measured, baseline removed (sample 0 at the step).
     pub data: StepData,
+    /// The same without the sensor's noise (equal to `data` when noise-free): the simulator's
+    /// knowledge, for judging whether the record is long enough and how far the identified
+    /// plant is from the rotor, never for the identification itself.
+    pub noise_free: StepData,
+    /// The sensor noise of the experiment.
+    pub noise: SensorNoise,
+    /// Repeats averaged.
+    pub repeats: usize,
     /// Harmonics of the trimmed rotor at the step (N, N m).
     pub baseline_y: [f64; 6],
     /// Largest |y_i| seen, baseline included (N, N m): the output normalization.
@@ -86,26 +120,52 @@ pub struct Experiment {
     pub blades: usize,
 }
 
-/// Sampled harmonic outputs of one run from the warm state with the HHC input `u` stepped on.
+/// A run's sampled harmonic outputs (N, N m).
+type Samples = Vec<[f64; 6]>;
+
+/// Sampled harmonic outputs of one run from the warm state with the HHC input `u` stepped on,
+/// as measured through `sensors` (one per repeat, averaged; none: noise-free), and the
+/// noise-free ones.
 fn one_run<R: HhcRotor>(
     rotor: R,
     out: &HarmonicOutputs,
     act: &Actuator,
     u: &[f64; 6],
     opts: &ExperimentOptions,
-) -> Result<Vec<[f64; 6]>, NonlinearError> {
+    mut sensors: Vec<Sensor>,
+) -> Result<(Samples, Samples), NonlinearError> {
     let (mut rotor, mut out, mut act) = (rotor, out.clone(), act.clone());
     let m = rotor.steps_per_rev();
     let ns = opts.sampling.steps(m);
     act.set(rotor.t_s(), u)?;
-    let mut y = vec![out.y()];
+    for s in &mut sensors {
+        s.fill(rotor.psi_rad());
+    }
+    let measure = |out: &HarmonicOutputs, sensors: &[Sensor]| {
+        let mut y = out.y();
+        let w = 1.0 / sensors.len().max(1) as f64;
+        for s in sensors {
+            let e = s.y();
+            for (v, e) in y.iter_mut().zip(e) {
+                *v += w * e;
+            }
+        }
+        y
+    };
+    let mut y = vec![measure(&out, &sensors)];
+    let mut y_true = vec![out.y()];
     for k in 1..=opts.revs * m {
         step_loop(&mut rotor, &act, &mut out)?;
+        let psi = rotor.psi_rad();
+        for s in &mut sensors {
+            s.push(psi);
+        }
         if k % ns == 0 {
-            y.push(out.y());
+            y.push(measure(&out, &sensors));
+            y_true.push(out.y());
         }
     }
-    Ok(y)
+    Ok((y, y_true))
 }
 
 /// Run the experiment on a copy of `rotor` (trimmed, strokes `trim_m`); `progress(i)` is called
@@ -133,26 +193,40 @@ pub fn run_experiment<R: HhcRotor>(
     let inputs: Vec<[f64; 6]> = (0..7)
         .map(|j| std::array::from_fn(|i| if j > 0 && i + 1 == j { a } else { 0.0 }))
         .collect();
-    let starts: Vec<(usize, R, [f64; 6])> = inputs
+    // the sensors' noise scales with the trimmed rotor's N/rev amplitudes, measured noise-free
+    let amp0 = amplitudes(&out.y());
+    let sensors = |j: usize| -> Vec<Sensor> {
+        (0..opts.repeats)
+            .filter_map(|r| {
+                let stream = experiment_stream(j, r, opts.repeats);
+                opts.noise.sensor(amp0, m, warm.blades(), stream)
+            })
+            .collect()
+    };
+    let starts: Vec<(usize, R, [f64; 6], Vec<Sensor>)> = inputs
         .into_iter()
         .enumerate()
-        .map(|(j, u)| (j, warm.clone(), u))
+        .map(|(j, u)| (j, warm.clone(), u, sensors(j)))
         .collect();
     let done = std::sync::Mutex::new(progress);
     let mut runs = starts
         .into_par_iter()
-        .map(|(j, r, u)| {
-            let y = one_run(r, &out, &act, &u, opts);
+        .map(|(j, r, u, s)| {
+            let y = one_run(r, &out, &act, &u, opts, s);
             if let Ok(mut p) = done.lock() {
                 (*p)(j);
             }
             y
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let base = runs.remove(0);
+    let (base, base_true) = runs.remove(0);
     let y: Vec<DMatrix<f64>> = runs
         .iter()
-        .map(|run| DMatrix::from_fn(run.len(), 6, |k, i| run[k][i] - base[k][i]))
+        .map(|(run, _)| DMatrix::from_fn(run.len(), 6, |k, i| run[k][i] - base[k][i]))
+        .collect();
+    let y_true: Vec<DMatrix<f64>> = runs
+        .iter()
+        .map(|(_, run)| DMatrix::from_fn(run.len(), 6, |k, i| run[k][i] - base_true[k][i]))
         .collect();
     let baseline_y = base[0];
     let mut y_max = baseline_y.map(f64::abs);
@@ -163,12 +237,20 @@ pub fn run_experiment<R: HhcRotor>(
             }
         }
     }
+    let dt_s = opts.sampling.steps(m) as f64 * warm.dt_s();
     Ok(Experiment {
         data: StepData {
-            dt_s: opts.sampling.steps(m) as f64 * warm.dt_s(),
+            dt_s,
             amplitude: vec![a; 6],
             y,
         },
+        noise_free: StepData {
+            dt_s,
+            amplitude: vec![a; 6],
+            y: y_true,
+        },
+        noise: opts.noise,
+        repeats: opts.repeats,
         baseline_y,
         y_max,
         u_max_rad: [a.abs(); 6],

@@ -23,6 +23,8 @@
 
 pub mod control;
 pub mod experiment;
+pub mod held_out;
+pub mod noise;
 pub mod output;
 pub mod study;
 pub mod testplant;
@@ -184,11 +186,13 @@ pub const HUB_COMPONENTS: [usize; 3] = [2, 3, 4];
 /// Names of the summary components (N, N m, N m).
 pub const COMPONENT_NAMES: [&str; 3] = ["fz", "mx", "my"];
 
-/// The N/rev harmonic outputs of the hub loads: one sliding Fourier filter per component.
+/// The N/rev harmonic outputs of the hub loads: one sliding Fourier filter per component, and
+/// optionally the noise of a sensor ([`noise::Sensor`]) added to what the controller measures.
 #[derive(Debug, Clone)]
 pub struct HarmonicOutputs {
     blades: usize,
     filters: [FourierFilter; 3],
+    sensor: Option<noise::Sensor>,
 }
 
 impl HarmonicOutputs {
@@ -199,13 +203,32 @@ impl HarmonicOutputs {
         Ok(Self {
             blades,
             filters: [f.clone(), f.clone(), f],
+            sensor: None,
         })
     }
 
-    /// Add the hub loads `hub` (frame H, N and N m) sampled at blade-1 azimuth `psi_rad`.
+    /// Measure from now on through `sensor` (`None`: noise-free), its window filled with one
+    /// revolution of noise ending at the present azimuth `psi_rad` ([`noise::Sensor::fill`]).
+    pub fn attach_sensor(&mut self, sensor: Option<noise::Sensor>, psi_rad: f64) {
+        self.sensor = sensor.map(|mut s| {
+            s.fill(psi_rad);
+            s
+        });
+    }
+
+    /// The attached sensor, if any.
+    pub fn sensor(&self) -> Option<&noise::Sensor> {
+        self.sensor.as_ref()
+    }
+
+    /// Add the hub loads `hub` (frame H, N and N m) sampled at blade-1 azimuth `psi_rad` (and a
+    /// sample of the sensor's noise).
     pub fn push(&mut self, psi_rad: f64, hub: &[f64; 6]) {
         for (f, &c) in self.filters.iter_mut().zip(&HUB_COMPONENTS) {
             f.push(psi_rad, hub[c]);
+        }
+        if let Some(s) = &mut self.sensor {
+            s.push(psi_rad);
         }
     }
 
@@ -223,6 +246,19 @@ impl HarmonicOutputs {
             y[2 * i + 1] = s;
         }
         y
+    }
+
+    /// What the sensor measures: [`Self::y`] plus the noise's harmonics (the same without a
+    /// sensor).
+    pub fn y_measured(&self) -> [f64; 6] {
+        let y = self.y();
+        match &self.sensor {
+            Some(s) => {
+                let e = s.y();
+                std::array::from_fn(|i| y[i] + e[i])
+            }
+            None => y,
+        }
     }
 }
 
@@ -323,6 +359,28 @@ impl Actuator {
         self.t_change = t_s;
         self.u_from = now;
         self.u_to = *u;
+        Ok(())
+    }
+
+    /// The trim strokes under the HHC input (m, F, L, A).
+    pub fn trim_m(&self) -> [f64; 3] {
+        self.trim_m
+    }
+
+    /// Move the trim strokes to `trim_m` (m) from now on, the HHC input and any ramp in
+    /// progress unchanged (a step of the 0/rev strokes: the trim hold moves them by little a
+    /// revolution).
+    pub fn set_trim(&mut self, trim_m: [f64; 3]) -> Result<(), ConversionError> {
+        self.held = ServoCommand::from_hhc(
+            &self.conv,
+            &self.u_from,
+            trim_m,
+            self.blades,
+            self.omega,
+            self.psi0,
+            0.0,
+        )?;
+        self.trim_m = trim_m;
         Ok(())
     }
 

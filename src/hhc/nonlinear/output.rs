@@ -74,6 +74,20 @@ pub fn component_rows(r: &ControlRun) -> impl Iterator<Item = (&'static str, f64
     controlled.chain(others)
 }
 
+/// How HHC moved the trim in run `r`: the change of the mean fz from the baseline revolution to
+/// the last one, as a percentage of the baseline mean, and of the mean mx and my (N m).
+pub fn mean_hub_change(r: &ControlRun) -> [f64; 3] {
+    let mean = |rev: &[(f64, [f64; 6])], c: usize| {
+        rev.iter().map(|(_, h)| h[c]).sum::<f64>() / rev.len().max(1) as f64
+    };
+    let (b, l) = (&r.baseline_rev, &r.last_rev);
+    [
+        100.0 * (mean(l, 2) - mean(b, 2)) / mean(b, 2),
+        mean(l, 3) - mean(b, 3),
+        mean(l, 4) - mean(b, 4),
+    ]
+}
+
 /// The largest peak-to-peak force (N) over the blades of load `load` (0 pitch link, 1 damper) in
 /// a recorded revolution ([`ControlRun::baseline_blade_loads`]); NaN without blade loads.
 pub fn blade_peak_to_peak_n(rev: &[Vec<[f64; 2]>], load: usize) -> f64 {

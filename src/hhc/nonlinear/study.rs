@@ -7,14 +7,15 @@
 //! the same trimmed state ([`Summary`]; [`write_study`] writes the plant and design folders and
 //! the files of [`super::output`]).
 
-use super::control::{self, run_controller, ControlRun, Controller, RunOptions};
+use super::control::{self, run_controller, ControlRun, Controller, RunOptions, TrimHold};
 use super::experiment::{run_experiment, Experiment, ExperimentOptions};
 use super::{rotor_err, NonlinearError};
+use crate::error::InputError;
 use crate::hhc::conversion::{HhcConversion, SwashplateKinematics};
 use crate::hhc::ga::output::write_tuning;
 use crate::hhc::ga::tune::{tune, Candidate, TuneOptions};
 use crate::hhc::ga::GenerationStats;
-use crate::hhc::identify::fit::write_identification;
+use crate::hhc::identify::fit::{write_identification, FitReport};
 use crate::hhc::identify::tfest::TfestOptions;
 use crate::hhc::identify::Method;
 use crate::hhc::lqg::{self, DesignFile, LqgDesign, LqgProblem, NoiseOptions};
@@ -36,6 +37,9 @@ pub struct TrimmedRotor {
     pub trim_m: [f64; 3],
     /// HHC inputs <-> servo-stroke harmonics of the rotor's swashplate.
     pub conv: HhcConversion,
+    /// The trim's last Jacobian d[thrust, mx, my]/d[F, L, A] (N/m, N m/m), for holding the trim
+    /// while HHC runs ([`super::control::TrimHold`]).
+    pub jacobian: [[f64; 3]; 3],
 }
 
 /// Build and trim the coupled rotor of `m` in condition `c` (azimuth step `dpsi_deg`, at most
@@ -60,6 +64,7 @@ pub fn trimmed_rotor(
     let t = trim_rotor(m, c, aopts, topts, progress).map_err(rotor_err)?;
     Ok(TrimmedRotor {
         trim_m: t.trim.u_m,
+        jacobian: t.trim.jacobian,
         rotor: t.rotor,
         conv,
     })
@@ -85,6 +90,9 @@ pub struct StudyOptions {
     pub noise: NoiseOptions,
     /// The controller runs.
     pub run: RunOptions,
+    /// Hold the trim while the controllers run, with this relaxation in (0, 1] [None]: the trim
+    /// autopilot's Jacobian at the trimmed state, [`super::control::TrimHold`].
+    pub hold_trim_relax: Option<f64>,
     /// Go on with an identification whose step responses have not settled ([`SETTLED`]) [false:
     /// that is an error, [`NonlinearError::Unsettled`]].
     pub allow_unsettled: bool,
@@ -105,12 +113,28 @@ impl Default for StudyOptions {
             noise: NoiseOptions::default(),
             run: RunOptions::default(),
             allow_unsettled: false,
+            hold_trim_relax: None,
         }
     }
 }
 
+impl StudyOptions {
+    /// The controller runs' options on the trimmed rotor `tr`: [`Self::run`], with the trim hold
+    /// of `tr`'s Jacobian when [`Self::hold_trim_relax`] asks for one.
+    pub fn run_options(&self, tr: &TrimmedRotor) -> RunOptions {
+        let mut run = self.run;
+        run.hold_trim = self.hold_trim_relax.map(|relax| TrimHold {
+            jacobian: tr.jacobian,
+            relax,
+        });
+        run
+    }
+}
+
 /// A step response whose mean moves by more than this fraction between the experiment's last
-/// two revolutions is reported as not settled (UH-60A at c8513: 22.6 % after 5 revolutions,
+/// two revolutions is reported as not settled (judged on the noise-free responses: the question
+/// is whether the record is long enough for the rotor's dynamics, and with sensor noise the
+/// measured means also move by the noise) (UH-60A at c8513: 22.6 % after 5 revolutions,
 /// 2.9 % after 10, both from the (N+1)/rev cosine).
 pub const SETTLED: f64 = 0.05;
 
@@ -122,8 +146,8 @@ pub enum Stage<'a> {
     /// Experiment run `i` finished (0 baseline, 1..=6 the inputs; the runs go in parallel and
     /// finish in any order).
     Experiment(usize),
-    /// The plant is identified; the GA starts. `settling`: the largest change of a step
-    /// response's mean between the experiment's last two revolutions, as a fraction of the last
+    /// The plant is identified; the GA starts. `settling`: the largest change of a noise-free
+    /// step response's mean between the experiment's last two revolutions, as a fraction of the last
     /// ([`crate::hhc::identify::StepData::settling`]; `None` for a record under two
     /// revolutions).
     Design {
@@ -183,6 +207,8 @@ impl Stage<'_> {
 /// The study's results.
 #[derive(Debug, Clone)]
 pub struct Summary {
+    /// The trimmed servo strokes (m, F, L, A).
+    pub trim_m: [f64; 3],
     /// The identification experiment (step responses, baseline removed).
     pub experiment: Experiment,
     /// The identified plant.
@@ -206,13 +232,18 @@ pub fn study(
 ) -> Result<Summary, NonlinearError> {
     opts.experiment.validate()?;
     opts.run.validate()?;
+    if let Some(r) = opts.hold_trim_relax {
+        if !(r > 0.0 && r <= 1.0) {
+            return Err(InputError(format!("hold_trim relax = {r}: must be in (0, 1]")).into());
+        }
+    }
     let tr = trimmed_rotor(m, c, opts.dpsi_deg, opts.max_trim_revs, &mut |r| {
         progress(Stage::Trim(r))
     })?;
     let exp = run_experiment(&tr.rotor, tr.trim_m, &tr.conv, &opts.experiment, &mut |i| {
         progress(Stage::Experiment(i))
     })?;
-    let settling = exp.data.settling(exp.samples_per_rev());
+    let settling = exp.noise_free.settling(exp.samples_per_rev());
     if !opts.allow_unsettled && settling.is_none_or(|s| s.is_nan() || s > SETTLED) {
         return Err(NonlinearError::Unsettled {
             settling,
@@ -254,38 +285,12 @@ pub fn study(
             opts.tune.ga.population, opts.tune.ga.generations, opts.tune.ga.seed
         ),
     };
-    let controllers = [
-        control::open_loop(&problem, &design.weights)?,
-        Controller::ClosedLoop {
-            compensator: design.compensator.clone(),
-            y_max: plant.meta.y_max,
-        },
-        control::t_matrix(
-            &problem,
-            &design.weights,
-            &opts.run,
-            plant.quasi_static.as_ref(),
-        )?,
-    ];
-    // the three runs start from copies of the same trimmed state and are independent: they go
-    // in parallel on the case's thread pool
+    let run = opts.run_options(&tr);
+    let controllers = design_controllers(&problem, &plant, &design, &run)?;
     progress(Stage::Controllers);
-    let starts: Vec<(AeroelasticRotor, Controller)> = controllers
-        .into_iter()
-        .map(|c| (tr.rotor.clone(), c))
-        .collect();
-    let done = std::sync::Mutex::new(&mut *progress);
-    let runs = starts
-        .into_par_iter()
-        .map(|(rotor, ctrl)| {
-            let r = run_controller(&rotor, tr.trim_m, &tr.conv, ctrl, &opts.run)?;
-            if let Ok(mut p) = done.lock() {
-                (*p)(Stage::ControllerDone(&r));
-            }
-            Ok(r)
-        })
-        .collect::<Result<Vec<_>, NonlinearError>>()?;
+    let runs = run_controllers(&tr, controllers, &run, progress)?;
     Ok(Summary {
+        trim_m: tr.trim_m,
         experiment: exp,
         plant,
         design,
@@ -295,17 +300,64 @@ pub fn study(
     })
 }
 
+/// The study's three controllers of a plant and its design: the open loop and T-matrix of the
+/// design's weights (the T-matrix from the plant's measured quasi-static gain when it has one)
+/// and the design's compensator.
+pub fn design_controllers(
+    problem: &LqgProblem,
+    plant: &Plant,
+    design: &LqgDesign,
+    run: &RunOptions,
+) -> Result<Vec<Controller>, NonlinearError> {
+    Ok(vec![
+        control::open_loop(problem, &design.weights)?,
+        Controller::ClosedLoop {
+            compensator: design.compensator.clone(),
+        },
+        control::t_matrix(problem, &design.weights, run, plant.quasi_static.as_ref())?,
+    ])
+}
+
+/// Run `controllers` on copies of the trimmed rotor `tr`. The runs start from the same trimmed
+/// state and are independent: they go in parallel on the current thread pool, and `progress`
+/// sees each as it finishes (in any order).
+pub fn run_controllers(
+    tr: &TrimmedRotor,
+    controllers: Vec<Controller>,
+    run: &RunOptions,
+    progress: &mut (dyn FnMut(Stage) + Send),
+) -> Result<Vec<ControlRun>, NonlinearError> {
+    let starts: Vec<(AeroelasticRotor, Controller)> = controllers
+        .into_iter()
+        .map(|c| (tr.rotor.clone(), c))
+        .collect();
+    let done = std::sync::Mutex::new(progress);
+    let (trim_m, conv) = (tr.trim_m, &tr.conv);
+    starts
+        .into_par_iter()
+        .map(|(rotor, ctrl)| {
+            let r = run_controller(&rotor, trim_m, conv, ctrl, run)?;
+            if let Ok(mut p) = done.lock() {
+                (*p)(Stage::ControllerDone(&r));
+            }
+            Ok(r)
+        })
+        .collect()
+}
+
 /// Write `dir/responses/` (the experiment, input of `hhc identify --from-responses`),
 /// `dir/plant/` (plant folder with the fit report and the identified-vs-nonlinear step
 /// responses), `dir/design/` (design folder with the GA's history, candidates and convergence) and the run files into `dir`.
-pub fn write_study(dir: &Path, s: &Summary) -> anyhow::Result<()> {
+/// Returns the identification's fit report.
+pub fn write_study(dir: &Path, s: &Summary) -> anyhow::Result<FitReport> {
     s.experiment.write_responses(&dir.join("responses"))?;
-    write_identification(&dir.join("plant"), &s.plant, &s.experiment.data)?;
+    let fit = write_identification(&dir.join("plant"), &s.plant, &s.experiment.data)?;
     let ddir = dir.join("design");
     std::fs::create_dir_all(&ddir)?;
     let mut meta = s.design_file.clone();
     meta.plant = dir.join("plant").display().to_string();
     lqg::write_design(&ddir, &meta, &s.design)?;
     write_tuning(&ddir, &s.tuning.0, &s.tuning.1)?;
-    super::output::write_runs(dir, &s.runs)
+    super::output::write_runs(dir, &s.runs)?;
+    Ok(fit)
 }

@@ -16,11 +16,16 @@
 //! `y[k] = G u[k-2] + y0` (an input set at the end of revolution `k - 1` acts during `k`, is
 //! demodulated at its end and shapes the loads of `k + 1`): two delays, dc gain `G`
 //! ([`QuasiStaticRotor::exact_plant`]).
+//!
+//! Optionally ([`QuasiStaticRotor::with_mean_response`]) the mean fz, mx, my respond too, with
+//! the same one-revolution delay: `h_mean = mean + J_m (s_bar - trim) + q |u|^2`, `s_bar` the
+//! revolution's mean strokes, `J_m` a trim Jacobian and `q |u|^2` the second-order mean load of
+//! an N/rev input (the way HHC moves a real rotor's trim).
 
 use super::{HhcRotor, HUB_COMPONENTS};
 use crate::control::StateSpace;
 use crate::hhc::conversion::HhcConversion;
-use nalgebra::{DMatrix, Matrix6, Vector6};
+use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
 use std::f64::consts::PI;
 
 /// The quasi-static test rotor.
@@ -40,6 +45,10 @@ pub struct QuasiStaticRotor {
     step: usize,
     acc: [f64; 6],
     y: [f64; 6],
+    mean_gain: Matrix3<f64>,
+    mean_quad: [f64; 3],
+    acc0: [f64; 3],
+    mean_now: [f64; 6],
 }
 
 impl QuasiStaticRotor {
@@ -67,7 +76,19 @@ impl QuasiStaticRotor {
             step: 0,
             acc: [0.0; 6],
             y: y0,
+            mean_gain: Matrix3::zeros(),
+            mean_quad: [0.0; 3],
+            acc0: [0.0; 3],
+            mean_now: mean,
         }
+    }
+
+    /// The mean fz, mx, my respond to the mean strokes through `j_m` (N/m, N m/m; rows fz, mx,
+    /// my, columns F, L, A) and to the HHC input by `q |u|^2` (N or N m per rad^2).
+    pub fn with_mean_response(mut self, j_m: Matrix3<f64>, q: [f64; 3]) -> Self {
+        self.mean_gain = j_m;
+        self.mean_quad = q;
+        self
     }
 
     /// Harmonics in effect for the loads of the current revolution (N, N m).
@@ -120,8 +141,9 @@ impl HhcRotor for QuasiStaticRotor {
             let d = s - t;
             self.acc[2 * i] += w * d * cn;
             self.acc[2 * i + 1] += w * d * sn;
+            self.acc0[i] += d / self.m as f64;
         }
-        let mut hub = self.mean;
+        let mut hub = self.mean_now;
         for (j, &c) in HUB_COMPONENTS.iter().enumerate() {
             hub[c] += self.y[2 * j] * cn + self.y[2 * j + 1] * sn;
         }
@@ -129,7 +151,13 @@ impl HhcRotor for QuasiStaticRotor {
             let u = self.conv.hhc_inputs(&self.acc);
             let y = Vector6::from(self.y0) + self.g * Vector6::from(u);
             self.y = y.into();
+            let u2 = u.iter().map(|v| v * v).sum::<f64>();
+            let dm = self.mean_gain * Vector3::from(self.acc0);
+            for (j, &c) in HUB_COMPONENTS.iter().enumerate() {
+                self.mean_now[c] = self.mean[c] + dm[j] + self.mean_quad[j] * u2;
+            }
             self.acc = [0.0; 6];
+            self.acc0 = [0.0; 3];
         }
         Ok(hub)
     }

@@ -14,21 +14,45 @@
 //! bounds how aggressive a design can be; the defaults are the main job's, no design more
 //! aggressive than the uniform weights, since unbounded designs destabilized the rotor),
 //! `allow_unsettled` [false] (an identification whose step responses still move by more than 5 %
-//! over their last revolution fails the case unless this is true). The case folder gets `plant/`, `design/`,
+//! over their last revolution fails the case unless this is true), `sensor_noise` [0] and
+//! `noise_seed` [1] (white noise on the measured hub loads in the identification and every
+//! controller run: the standard deviation of each measured N/rev coefficient as a fraction of
+//! the baseline N/rev amplitude, [`crate::hhc::nonlinear::noise`]), `identify_repeats` [1] (the
+//! experiment repeated and averaged, the noise divided by its square root), `held_out` [none]
+//! (flight conditions, embedded names or files relative to the sweep: after the study, its three
+//! controllers, unchanged, run on the rotor re-trimmed at each, [`crate::hhc::nonlinear::held_out`];
+//! `held_out/<condition>/` gets each one's run files, the case folder `hhc_held_out.csv` and the
+//! plots `hhc_held_out_mu.svg`, `hhc_held_out_cw.svg`), `hold_trim` [false] and
+//! `hold_trim_relax` [0.5] (hold the mean thrust and hub moments at their trimmed values while
+//! HHC runs, [`crate::hhc::nonlinear::control::TrimHold`]). The case folder gets `plant/`, `design/`,
 //! `hhc_summary.csv` (`controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg`),
 //! `hhc_blade_loads.csv`, time histories and plots. Results: the baseline N/rev amplitudes of the
-//! six hub loads and the largest peak-to-peak pitch-link and damper force over the blades; per
+//! six hub loads and the largest peak-to-peak pitch-link and damper force over the blades; the
+//! identification's settling (%, of the noise-free responses), the NRMSE fit over all channels
+//! (outputs scaled by `y_max`, [`crate::hhc::identify::fit::FitReport::overall`]) of the full and
+//! reduced models to the measured responses and of the reduced one to the noise-free responses
+//! (%), and the error of the reduced plant's dc gain against the rotor's noise-free quasi-static
+//! gain (Frobenius norm, %); per
 //! controller the N/rev reductions of fz, mx, my (the controlled three), fx, fy, mz (%), the
 //! largest HHC amplitude (deg), the revolutions the run took, whether it met the steady criterion
-//! (1/0), the peak-to-peak pitch-link and damper forces of the last revolution (N); the wall time.
+//! (1/0), the peak-to-peak pitch-link and damper forces of the last revolution (N), how HHC moved
+//! the trim (the change of the mean thrust, %, and of the mean hub moments, N m, from the
+//! baseline revolution to the last); the wall time.
 
 use super::rotor_input::{
-    condition, default_condition, default_dpsi, default_max_trim_revs, rotor_model,
+    condition, condition_spec, default_condition, default_dpsi, default_max_trim_revs, rotor_model,
 };
 use crate::error::InputError;
 use crate::hhc::ga::tune::gene_bounds;
-use crate::hhc::nonlinear::output::{blade_peak_to_peak_n, component_rows, ALL_COMPONENTS};
-use crate::hhc::nonlinear::study::{study, write_study, StudyOptions};
+use crate::hhc::identify::fit::fit_report;
+use crate::hhc::nonlinear::held_out::{run_held_out, write_held_out, HeldOut};
+use crate::hhc::nonlinear::noise::SensorNoise;
+use crate::hhc::nonlinear::output::{
+    blade_peak_to_peak_n, component_rows, mean_hub_change, write_runs, ALL_COMPONENTS,
+};
+use crate::hhc::nonlinear::study::{study, write_study, StudyOptions, Summary};
+use crate::model::condition::Condition;
+use crate::model::rotor::RotorModel;
 use crate::sweep::{CaseInput, Ctx, Study};
 use serde::Deserialize;
 use std::path::Path;
@@ -69,6 +93,29 @@ struct Settings {
     steady_rel_tol: f64,
     #[serde(default = "default_steady_hold_revs")]
     steady_hold_revs: usize,
+    #[serde(default)]
+    sensor_noise: f64,
+    #[serde(default = "default_noise_seed")]
+    noise_seed: u64,
+    #[serde(default = "default_repeats")]
+    identify_repeats: usize,
+    #[serde(default)]
+    held_out: Vec<String>,
+    #[serde(default)]
+    hold_trim: bool,
+    #[serde(default = "default_hold_trim_relax")]
+    hold_trim_relax: f64,
+}
+
+fn default_hold_trim_relax() -> f64 {
+    0.5
+}
+
+fn default_noise_seed() -> u64 {
+    1
+}
+fn default_repeats() -> usize {
+    1
 }
 
 fn default_amplitude() -> f64 {
@@ -142,6 +189,25 @@ fn options(case: &CaseInput) -> Result<StudyOptions, InputError> {
     o.run.steady_rel_tol = s.steady_rel_tol;
     o.run.steady_hold_revs = s.steady_hold_revs;
     o.allow_unsettled = s.allow_unsettled;
+    let noise = SensorNoise {
+        level: s.sensor_noise,
+        seed: s.noise_seed,
+    };
+    noise
+        .validate("sensor_noise")
+        .map_err(|e| InputError(format!("{}: settings.hhc.{}", case.label, e.0)))?;
+    o.experiment.noise = noise;
+    o.experiment.repeats = s.identify_repeats;
+    o.run.noise = noise;
+    if s.hold_trim {
+        if !(s.hold_trim_relax > 0.0 && s.hold_trim_relax <= 1.0) {
+            return bad(format!(
+                "hold_trim_relax = {}: must be in (0, 1]",
+                s.hold_trim_relax
+            ));
+        }
+        o.hold_trim_relax = Some(s.hold_trim_relax);
+    }
     o.tune.ga.population = s.ga_pop;
     o.tune.ga.generations = s.ga_gens;
     let (lo, hi) = (o.tune.ga.lower[0], o.tune.ga.upper[0]);
@@ -163,6 +229,60 @@ fn options(case: &CaseInput) -> Result<StudyOptions, InputError> {
     Ok(o)
 }
 
+/// The study's controllers at each held-out condition ([`crate::hhc::nonlinear::held_out`]), in
+/// parallel: `out/held_out/<condition>/` gets each condition's run files, `out/` the table and
+/// plots.
+#[allow(clippy::too_many_arguments)]
+fn held_out(
+    case: &CaseInput,
+    out: &Path,
+    ctx: &Ctx,
+    m: &RotorModel,
+    c: &Condition,
+    s: &Settings,
+    o: &StudyOptions,
+    summary: &Summary,
+) -> anyhow::Result<()> {
+    use rayon::prelude::*;
+    let conditions = s
+        .held_out
+        .iter()
+        .map(|h| Ok((h.clone(), held_out_condition(case, h)?)))
+        .collect::<Result<Vec<_>, InputError>>()?;
+    let held = conditions
+        .par_iter()
+        .map(|(label, hc)| {
+            let r = run_held_out(m, hc, label, summary, o, &mut |st| {
+                (ctx.note)(&format!("held out {label}: {}", st.describe()))
+            })?;
+            let dir = out.join("held_out").join(folder_name(label));
+            write_runs(&dir, &r.runs)?;
+            Ok(r)
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let design = HeldOut {
+        label: s.condition.clone(),
+        mu: c.advance_ratio.unwrap_or(f64::NAN),
+        cw_over_sigma: c.target.cw_over_sigma.unwrap_or(f64::NAN),
+        trim_m: summary.trim_m,
+        runs: summary.runs.clone(),
+    };
+    write_held_out(out, &design, &held)
+}
+
+/// Held-out condition `name` (embedded or a file relative to the sweep), read and checked.
+fn held_out_condition(case: &CaseInput, name: &str) -> Result<Condition, InputError> {
+    Condition::load(&condition_spec(name, case.base_dir))
+        .map_err(|e| InputError(format!("{}: settings.hhc.held_out: {}", case.label, e.0)))
+}
+
+/// A folder name for a condition label: its file stem, or the name itself.
+fn folder_name(label: &str) -> String {
+    Path::new(label)
+        .file_stem()
+        .map_or_else(|| label.to_string(), |s| s.to_string_lossy().into_owned())
+}
+
 impl Study for Hhc {
     fn kind(&self) -> &'static str {
         "hhc"
@@ -178,6 +298,11 @@ impl Study for Hhc {
         }
         c.push("baseline_pitch_link_p2p_n".into());
         c.push("baseline_damper_p2p_n".into());
+        c.push("ident_settling_pct".into());
+        c.push("ident_fit_full_pct".into());
+        c.push("ident_fit_reduced_pct".into());
+        c.push("ident_fit_reduced_noise_free_pct".into());
+        c.push("ident_dc_gain_error_pct".into());
         for k in CONTROLLERS {
             let k = k.replace('-', "_");
             for comp in ALL_COMPONENTS {
@@ -188,6 +313,9 @@ impl Study for Hhc {
             c.push(format!("{k}_steady"));
             c.push(format!("{k}_pitch_link_p2p_n"));
             c.push(format!("{k}_damper_p2p_n"));
+            c.push(format!("{k}_thrust_change_pct"));
+            c.push(format!("{k}_mean_mx_change_nm"));
+            c.push(format!("{k}_mean_my_change_nm"));
         }
         c.push("time_s".into());
         c
@@ -196,6 +324,9 @@ impl Study for Hhc {
         options(case)?;
         rotor_model(case)?;
         let s: Settings = case.settings_as("hhc")?;
+        for h in &s.held_out {
+            held_out_condition(case, h)?;
+        }
         condition(case, "hhc", &s.condition).map(|_| ())
     }
     fn run(&self, case: &CaseInput, out: &Path, ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
@@ -205,7 +336,7 @@ impl Study for Hhc {
         let c = condition(case, "hhc", &s.condition)?;
         let t0 = std::time::Instant::now();
         let summary = study(&m, &c, &o, &mut |st| (ctx.note)(&st.describe()))?;
-        write_study(out, &summary)?;
+        let fit = write_study(out, &summary)?;
         let mut v = Vec::new();
         match summary.runs.first() {
             Some(r) => {
@@ -215,6 +346,21 @@ impl Study for Hhc {
             }
             None => v.extend([f64::NAN; 8]),
         }
+        let exp = &summary.experiment;
+        v.push(
+            exp.noise_free
+                .settling(exp.samples_per_rev())
+                .map_or(f64::NAN, |s| 100.0 * s),
+        );
+        let scale = summary.plant.meta.y_max;
+        v.push(fit.overall("full", &exp.data, &scale));
+        v.push(fit.overall("reduced", &exp.data, &scale));
+        let truth = fit_report(&exp.noise_free, &[("reduced", &summary.plant.reduced)])?;
+        v.push(truth.overall("reduced", &exp.noise_free, &scale));
+        // the reduced plant's dc gain against the rotor's noise-free quasi-static gain
+        let g = summary.plant.reduced.dcgain()?;
+        let t = exp.noise_free.quasi_static_gain(exp.samples_per_rev())?;
+        v.push(100.0 * (&g - &t).norm() / t.norm());
         for k in CONTROLLERS {
             match summary.runs.iter().find(|r| r.controller == k) {
                 Some(r) => {
@@ -224,9 +370,13 @@ impl Study for Hhc {
                     v.push(if r.steady { 1.0 } else { 0.0 });
                     v.push(blade_peak_to_peak_n(&r.last_blade_loads, 0));
                     v.push(blade_peak_to_peak_n(&r.last_blade_loads, 1));
+                    v.extend(mean_hub_change(r));
                 }
-                None => v.extend([f64::NAN; 11]),
+                None => v.extend([f64::NAN; 14]),
             }
+        }
+        if !s.held_out.is_empty() {
+            held_out(case, out, ctx, &m, &c, &s, &o, &summary)?;
         }
         v.push(t0.elapsed().as_secs_f64());
         Ok(v)
