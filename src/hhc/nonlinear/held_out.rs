@@ -14,11 +14,10 @@
 
 use super::control::ControlRun;
 use super::output::{component_rows, mean_hub_change};
-use super::study::{
-    design_controllers, run_controllers, trimmed_rotor, Stage, StudyOptions, Summary,
-};
+use super::study::{design_controllers, run_controllers, trimmed_rotor, Stage, StudyOptions};
 use super::NonlinearError;
-use crate::hhc::lqg::LqgProblem;
+use crate::hhc::lqg::{LqgDesign, LqgProblem};
+use crate::hhc::plant::Plant;
 use crate::io::write_atomic;
 use crate::model::condition::Condition;
 use crate::model::rotor::RotorModel;
@@ -41,22 +40,25 @@ pub struct HeldOut {
 }
 
 /// Trim rotor `m` at condition `c` (the study's step and trim limit) and run the study's three
-/// controllers, made from `summary`'s plant and design, on it; `progress` sees the trim and each
-/// finished run.
+/// controllers, made from its `plant` and `design` (sample time `sample_time_s`), on it;
+/// `progress` sees the trim and each finished run.
+#[allow(clippy::too_many_arguments)]
 pub fn run_held_out(
     m: &RotorModel,
     c: &Condition,
     label: &str,
-    summary: &Summary,
+    plant: &Plant,
+    design: &LqgDesign,
+    sample_time_s: f64,
     opts: &StudyOptions,
     progress: &mut (dyn FnMut(Stage) + Send),
 ) -> Result<HeldOut, NonlinearError> {
     let tr = trimmed_rotor(m, c, opts.dpsi_deg, opts.max_trim_revs, &mut |r| {
         progress(Stage::Trim(r))
     })?;
-    let problem = LqgProblem::from_plant(&summary.plant, summary.design_file.sample_time_s)?;
+    let problem = LqgProblem::from_plant(plant, sample_time_s)?;
     let run = opts.run_options(&tr);
-    let controllers = design_controllers(&problem, &summary.plant, &summary.design, &run)?;
+    let controllers = design_controllers(&problem, plant, design, &run)?;
     progress(Stage::Controllers);
     let runs = run_controllers(&tr, controllers, &run, progress)?;
     Ok(HeldOut {

@@ -42,6 +42,15 @@ pub struct TrimmedRotor {
     pub jacobian: [[f64; 3]; 3],
 }
 
+impl std::fmt::Debug for TrimmedRotor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TrimmedRotor")
+            .field("trim_m", &self.trim_m)
+            .field("jacobian", &self.jacobian)
+            .finish_non_exhaustive()
+    }
+}
+
 /// Build and trim the coupled rotor of `m` in condition `c` (azimuth step `dpsi_deg`, at most
 /// `max_revs` trim revolutions); `progress` sees every trim revolution.
 pub fn trimmed_rotor(
@@ -207,8 +216,8 @@ impl Stage<'_> {
 /// The study's results.
 #[derive(Debug, Clone)]
 pub struct Summary {
-    /// The trimmed servo strokes (m, F, L, A).
-    pub trim_m: [f64; 3],
+    /// The trimmed rotor every run started from (for further runs from the same state).
+    pub trimmed: TrimmedRotor,
     /// The identification experiment (step responses, baseline removed).
     pub experiment: Experiment,
     /// The identified plant.
@@ -290,7 +299,7 @@ pub fn study(
     progress(Stage::Controllers);
     let runs = run_controllers(&tr, controllers, &run, progress)?;
     Ok(Summary {
-        trim_m: tr.trim_m,
+        trimmed: tr,
         experiment: exp,
         plant,
         design,

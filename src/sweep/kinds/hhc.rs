@@ -249,10 +249,15 @@ fn held_out(
         .iter()
         .map(|h| Ok((h.clone(), held_out_condition(case, h)?)))
         .collect::<Result<Vec<_>, InputError>>()?;
+    let (plant, design, dt) = (
+        &summary.plant,
+        &summary.design,
+        summary.design_file.sample_time_s,
+    );
     let held = conditions
         .par_iter()
         .map(|(label, hc)| {
-            let r = run_held_out(m, hc, label, summary, o, &mut |st| {
+            let r = run_held_out(m, hc, label, plant, design, dt, o, &mut |st| {
                 (ctx.note)(&format!("held out {label}: {}", st.describe()))
             })?;
             let dir = out.join("held_out").join(folder_name(label));
@@ -264,7 +269,7 @@ fn held_out(
         label: s.condition.clone(),
         mu: c.advance_ratio.unwrap_or(f64::NAN),
         cw_over_sigma: c.target.cw_over_sigma.unwrap_or(f64::NAN),
-        trim_m: summary.trim_m,
+        trim_m: summary.trimmed.trim_m,
         runs: summary.runs.clone(),
     };
     write_held_out(out, &design, &held)
