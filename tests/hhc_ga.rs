@@ -363,3 +363,91 @@ fn measured_steady_state_is_the_fixed_point_of_the_loop_on_the_measured_plant() 
         .fold(0.0, f64::max);
     assert!(moved > 1e-3 * umax, "{moved}");
 }
+
+/// The GA over an ensemble of plants (`TuneOptions::ensemble`): an ensemble made of the design
+/// plant itself changes nothing (worst or mean of equal scores: the same run to the bit); a member
+/// whose gain is reversed makes every candidate's loop unstable on it, and the tuning fails
+/// naming the member; a member with a weaker and rotated gain (`B` times 0.6 on three inputs, the
+/// baseline changed) is scored: the chosen design's combined score is the worst of its scores
+/// on the two plants, and its worst case is no worse than that of the design tuned on the
+/// design plant alone (the point of the ensemble).
+#[test]
+fn ga_over_an_ensemble_of_plants() {
+    use hhc::hhc::ga::tune::{steady_fitness, EnsemblePlant, EnsembleScore};
+    use hhc::hhc::lqg::steady_state;
+    let p = lagged_plant(0.05, 3).unwrap();
+    let est = kalman(&p, &NoiseOptions::default()).unwrap();
+    let mut o = TuneOptions::new();
+    o.backend = Backend::Cpu;
+    o.ga.population = 32;
+    o.ga.generations = 12;
+    let single = tune(&p, &est, &o, None).unwrap();
+    for score in [EnsembleScore::Worst, EnsembleScore::Mean] {
+        let mut oe = o.clone();
+        oe.ensemble_score = score;
+        oe.ensemble = vec![EnsemblePlant {
+            label: "itself".into(),
+            problem: p.clone(),
+            measured_gain: None,
+        }];
+        let same = tune(&p, &est, &oe, None).unwrap();
+        assert_eq!(same.design.weights, single.design.weights, "{score:?}");
+        assert_eq!(same.eval.fitness.to_bits(), single.eval.fitness.to_bits());
+    }
+    let mut flipped = p.clone();
+    flipped.sys.b = -&flipped.sys.b;
+    flipped.sys.d = -&flipped.sys.d;
+    let mut of = o.clone();
+    of.ensemble = vec![EnsemblePlant {
+        label: "reversed".into(),
+        problem: flipped,
+        measured_gain: None,
+    }];
+    match tune(&p, &est, &of, None) {
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                msg.contains("reversed") && msg.contains("unstable"),
+                "{msg}"
+            );
+        }
+        Ok(_) => panic!("a design for G was accepted on an ensemble with -G"),
+    }
+    let mut weak = p.clone();
+    for j in [0, 2, 4] {
+        for i in 0..weak.sys.b.nrows() {
+            weak.sys.b[(i, j)] *= 0.6;
+        }
+    }
+    weak.y0 = std::array::from_fn(|i| p.y0[(i + 1) % 6]);
+    let mut ow = o.clone();
+    ow.ensemble = vec![EnsemblePlant {
+        label: "weak".into(),
+        problem: weak.clone(),
+        measured_gain: None,
+    }];
+    let robust = tune(&p, &est, &ow, None).unwrap();
+    let on_weak = |d: &hhc::hhc::lqg::LqgDesign| {
+        let (y, _) = steady_state(&weak, &d.compensator).unwrap();
+        let n =
+            |v: &[f64; 6]| -> f64 { v.iter().zip(&p.y_max).map(|(a, s)| (a / s).powi(2)).sum() };
+        n(&y) / n(&weak.y0)
+    };
+    let nominal = |d: &hhc::hhc::lqg::LqgDesign| steady_fitness(&p, d, &o.fitness).unwrap().fitness;
+    let (rw, sw) = (on_weak(&robust.design), on_weak(&single.design));
+    println!(
+        "single design: nominal {:.4e}, weak plant residual {sw:.4e}; ensemble design: nominal \
+         {:.4e}, weak plant residual {rw:.4e}, combined {:.4e}",
+        nominal(&single.design),
+        nominal(&robust.design),
+        robust.eval.fitness
+    );
+    assert!(robust.eval.fitness >= nominal(&robust.design) * (1.0 - 1e-12));
+    let worst = |d: &hhc::hhc::lqg::LqgDesign| nominal(d).max(on_weak(d));
+    assert!(
+        worst(&robust.design) <= worst(&single.design) * (1.0 + 1e-9),
+        "ensemble worst case {} vs single {}",
+        worst(&robust.design),
+        worst(&single.design)
+    );
+}

@@ -26,6 +26,16 @@
 //! with the difference: a design that starves an output of weight leaves the difference there,
 //! and is charged for it.
 
+//!
+//! **An ensemble of plants** ([`TuneOptions::ensemble`]): the design is still synthesized on the
+//! one design problem, but every candidate is also scored on other plants (identified at other
+//! flight conditions or from other noise realizations), each as a truth plant of the batched
+//! fitness (the loop of the candidate's gains closed on that plant's full model, with that
+//! plant's baseline as the disturbance) plus its own measured-steady-state term. The candidate's
+//! objective is the worst or the mean over the design plant and the members
+//! ([`EnsembleScore`]); the f64 re-synthesis scores the exact steady states the same way and
+//! rejects a candidate whose loop is unstable on any member.
+
 use super::{minimize, GaOptions, GaResult};
 use crate::compute::ga_fitness::{self, Eval, FitnessParams, GENES};
 use crate::compute::{Backend, ComputeError};
@@ -67,6 +77,54 @@ pub struct TuneOptions {
     /// Weight of the measured-steady-state term, >= 0 [1; 0: off]; used when `measured_gain`
     /// is given.
     pub measured_weight: f64,
+    /// Further plants every candidate is scored on (module docs) [none].
+    pub ensemble: Vec<EnsemblePlant>,
+    /// How the scores over the design plant and the ensemble combine [worst].
+    pub ensemble_score: EnsembleScore,
+}
+
+/// A plant of the ensemble.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnsemblePlant {
+    /// Its label (e.g. the flight condition).
+    pub label: String,
+    /// Its model as a design problem ([`LqgProblem::check_of`] of its plant: the full
+    /// identified model, its baseline `y0`), on which the candidates' loops are closed.
+    pub problem: LqgProblem,
+    /// Its measured quasi-static gain, for its measured-steady-state term.
+    pub measured_gain: Option<nalgebra::DMatrix<f64>>,
+}
+
+/// How an ensemble's scores combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EnsembleScore {
+    /// The largest (a design for the worst plant).
+    #[default]
+    Worst,
+    /// The mean.
+    Mean,
+}
+
+impl EnsembleScore {
+    /// Parse `worst` or `mean`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "worst" => Some(Self::Worst),
+            "mean" => Some(Self::Mean),
+            _ => None,
+        }
+    }
+
+    /// Combine per-plant objectives (none: infinite).
+    pub fn combine(self, v: &[f64]) -> f64 {
+        if v.is_empty() {
+            return f64::INFINITY;
+        }
+        match self {
+            Self::Worst => v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            Self::Mean => v.iter().sum::<f64>() / v.len() as f64,
+        }
+    }
 }
 
 impl TuneOptions {
@@ -81,6 +139,8 @@ impl TuneOptions {
             sensitivity_weight: 0.0,
             measured_gain: None,
             measured_weight: 1.0,
+            ensemble: Vec::new(),
+            ensemble_score: EnsembleScore::Worst,
         }
     }
 }
@@ -194,6 +254,18 @@ impl MeasuredSteadyState {
             y_max: *y,
             u_max: *u,
         })
+    }
+
+    /// The same on a plant whose baseline is `y0` (N, N m) and whose measured gain is `t`: an
+    /// ensemble member's term, in the design problem's normalization.
+    pub fn for_member(
+        problem: &LqgProblem,
+        t: &nalgebra::DMatrix<f64>,
+        y0: [f64; 6],
+    ) -> Result<Self, LqgError> {
+        let mut m = Self::new(problem, t)?;
+        m.y0 = y0;
+        Ok(m)
     }
 
     /// Steady state for weights `w`: `(y, u)` in N / N m and rad, `None` when
@@ -352,7 +424,17 @@ pub fn tune(
             opts.sensitivity_weight
         )))
     })?;
-    let data = lqg::fitness_plant(problem, est, check)?;
+    let mut plants = vec![lqg::fitness_plant(problem, est, check)?];
+    for e in &opts.ensemble {
+        let mut d = lqg::fitness_plant(problem, est, Some(&e.problem)).map_err(|err| {
+            LqgError::Input(crate::error::InputError(format!(
+                "ensemble plant {}: {err}",
+                e.label
+            )))
+        })?;
+        d.y0 = e.problem.y0;
+        plants.push(d);
+    }
     check_term_weight(opts.measured_weight).map_err(|m| {
         LqgError::Input(crate::error::InputError(format!(
             "measured_weight = {}: {m}",
@@ -360,11 +442,21 @@ pub fn tune(
         )))
     })?;
     let sens = DcSensitivity::new(problem)?;
-    let measured = match &opts.measured_gain {
+    // the measured-steady-state term of each plant: the design plant's, then the members'
+    let mut measured = vec![match &opts.measured_gain {
         Some(t) if opts.measured_weight > 0.0 => Some(MeasuredSteadyState::new(problem, t)?),
         _ => None,
-    };
-    let objective = |e: &Eval, w: &Weights| -> f64 {
+    }];
+    for e in &opts.ensemble {
+        measured.push(match &e.measured_gain {
+            Some(t) if opts.measured_weight > 0.0 => {
+                Some(MeasuredSteadyState::for_member(problem, t, e.problem.y0)?)
+            }
+            _ => None,
+        });
+    }
+    // the objective of a candidate on plant `p`
+    let objective_on = |p: usize, e: &Eval, w: &Weights| -> f64 {
         if !e.ok {
             return e.fitness;
         }
@@ -373,7 +465,7 @@ pub fn tune(
         } else {
             opts.sensitivity_weight * sens.of(w)
         };
-        let m = measured
+        let m = measured[p]
             .as_ref()
             .map_or(0.0, |m| opts.measured_weight * m.of(w, &opts.fitness));
         let v = e.fitness + s + m;
@@ -383,15 +475,30 @@ pub fn tune(
             opts.fitness.fail_fitness
         }
     };
+    // over the plants
+    let objective = |evals: &[Eval], w: &Weights| -> f64 {
+        let v: Vec<f64> = evals
+            .iter()
+            .enumerate()
+            .map(|(p, e)| objective_on(p, e, w))
+            .collect();
+        opts.ensemble_score.combine(&v)
+    };
     let ga = minimize(
         &opts.ga,
         |batch: &[Vec<f64>]| -> Result<Vec<f64>, ComputeError> {
             let genes: Vec<[f64; GENES]> = batch.iter().map(|g| to_array(g)).collect();
-            let ev = ga_fitness::evaluate(opts.backend, &data, &opts.fitness, &genes)?;
-            Ok(ev
+            let ev = plants
                 .iter()
-                .zip(&genes)
-                .map(|(e, g)| objective(e, &Weights::from_genes(g)))
+                .map(|d| ga_fitness::evaluate(opts.backend, d, &opts.fitness, &genes))
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(genes
+                .iter()
+                .enumerate()
+                .map(|(i, g)| {
+                    let per: Vec<Eval> = ev.iter().map(|e| e[i]).collect();
+                    objective(&per, &Weights::from_genes(g))
+                })
                 .collect())
         },
     )?;
@@ -409,10 +516,31 @@ pub fn tune(
         seen.push(genes);
         let w = Weights::from_genes(&to_array(genes));
         let exact = lqg::design(problem, est, &w)
-            .and_then(|d| steady_fitness(problem, &d, &opts.fitness).map(|e| (d, e)))
-            .map(|(d, e)| {
-                let fitness = objective(&e, &w);
-                (d, Eval { fitness, ..e })
+            .and_then(|d| {
+                let mut evals = vec![steady_fitness(problem, &d, &opts.fitness)?];
+                for m in &opts.ensemble {
+                    let (y, u) = lqg::steady_state(&m.problem, &d.compensator).map_err(|e| {
+                        LqgError::NoSteadyState(format!("on ensemble plant {}: {e}", m.label))
+                    })?;
+                    evals.push(steady_eval(
+                        &y,
+                        &u,
+                        &m.problem.y0,
+                        &problem.y_max,
+                        &opts.fitness,
+                    ));
+                }
+                Ok((d, evals))
+            })
+            .map(|(d, evals)| {
+                let fitness = objective(&evals, &w);
+                (
+                    d,
+                    Eval {
+                        fitness,
+                        ..evals[0]
+                    },
+                )
             })
             .and_then(|(d, e)| match check {
                 None => Ok((d, e)),

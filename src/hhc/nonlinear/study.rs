@@ -13,7 +13,7 @@ use super::{rotor_err, NonlinearError};
 use crate::error::InputError;
 use crate::hhc::conversion::{HhcConversion, SwashplateKinematics};
 use crate::hhc::ga::output::write_tuning;
-use crate::hhc::ga::tune::{tune, Candidate, TuneOptions};
+use crate::hhc::ga::tune::{tune, Candidate, EnsemblePlant, TuneOptions};
 use crate::hhc::ga::GenerationStats;
 use crate::hhc::identify::fit::{write_identification, FitReport};
 use crate::hhc::identify::tfest::TfestOptions;
@@ -99,6 +99,10 @@ pub struct StudyOptions {
     pub noise: NoiseOptions,
     /// The controller runs.
     pub run: RunOptions,
+    /// Further flight conditions `(label, condition)` whose plants, identified the same way, the
+    /// GA scores every candidate on too ([`crate::hhc::ga::tune::EnsemblePlant`]; the score's
+    /// combination is `tune.ensemble_score`) [none].
+    pub ensemble: Vec<(String, Condition)>,
     /// Hold the trim while the controllers run, with this relaxation in (0, 1] [None]: the trim
     /// autopilot's Jacobian at the trimmed state, [`super::control::TrimHold`].
     pub hold_trim_relax: Option<f64>,
@@ -123,6 +127,7 @@ impl Default for StudyOptions {
             run: RunOptions::default(),
             allow_unsettled: false,
             hold_trim_relax: None,
+            ensemble: Vec::new(),
         }
     }
 }
@@ -163,6 +168,8 @@ pub enum Stage<'a> {
         /// See above.
         settling: Option<f64>,
     },
+    /// An ensemble plant's trim and identification start.
+    Ensemble(&'a str),
     /// The three controller runs start (in parallel).
     Controllers,
     /// A controller run finished (runs finish in any order).
@@ -194,6 +201,9 @@ impl Stage<'_> {
                     ""
                 }
             ),
+            Stage::Ensemble(label) => {
+                format!("ensemble plant {label}: trim and identification")
+            }
             Stage::Controllers => "open loop, closed loop and T-matrix runs (in parallel)".into(),
             Stage::ControllerDone(r) => {
                 let p = r.reduction_pct();
@@ -276,6 +286,11 @@ pub fn study(
     if tune_opts.measured_gain.is_none() {
         tune_opts.measured_gain = plant.quasi_static.clone();
     }
+    for (label, ec) in &opts.ensemble {
+        progress(Stage::Ensemble(label));
+        let p = ensemble_plant(m, ec, label, opts, t_rev, progress)?;
+        tune_opts.ensemble.push(p);
+    }
     let tuned = tune(&problem, &est, &tune_opts, check.as_ref())?;
     let tuning = (tuned.ga.history, tuned.candidates);
     let design = tuned.design;
@@ -306,6 +321,50 @@ pub fn study(
         design_file,
         tuning,
         runs,
+    })
+}
+
+/// The plant of ensemble member `label` at condition `c`: trimmed, identified and reduced as
+/// the study's own, and put as a design problem on its full model (the reduced one when the
+/// full model's sample time does not allow it).
+fn ensemble_plant(
+    m: &RotorModel,
+    c: &Condition,
+    label: &str,
+    opts: &StudyOptions,
+    t_rev: f64,
+    progress: &mut (dyn FnMut(Stage) + Send),
+) -> Result<EnsemblePlant, NonlinearError> {
+    let tr = trimmed_rotor(m, c, opts.dpsi_deg, opts.max_trim_revs, &mut |r| {
+        progress(Stage::Trim(r))
+    })?;
+    let exp = run_experiment(
+        &tr.rotor,
+        tr.trim_m,
+        &tr.conv,
+        &opts.experiment,
+        &mut |_| {},
+    )?;
+    let settling = exp.noise_free.settling(exp.samples_per_rev());
+    if !opts.allow_unsettled && settling.is_none_or(|s| s.is_nan() || s > SETTLED) {
+        return Err(NonlinearError::Unsettled {
+            settling,
+            limit: SETTLED,
+        });
+    }
+    let (plant, _) = exp.plant(
+        &opts.method,
+        opts.order,
+        format!("hhc::nonlinear::study ensemble plant {label}"),
+    )?;
+    let problem = match LqgProblem::check_of(&plant, t_rev)? {
+        Some(p) => p,
+        None => LqgProblem::from_plant(&plant, t_rev)?,
+    };
+    Ok(EnsemblePlant {
+        label: label.to_string(),
+        problem,
+        measured_gain: plant.quasi_static.clone(),
     })
 }
 

@@ -22,7 +22,9 @@
 //! (flight conditions, embedded names or files relative to the sweep: after the study, its three
 //! controllers, unchanged, run on the rotor re-trimmed at each, [`crate::hhc::nonlinear::held_out`];
 //! `held_out/<condition>/` gets each one's run files, the case folder `hhc_held_out.csv` and the
-//! plots `hhc_held_out_mu.svg`, `hhc_held_out_cw.svg`), `hold_trim` [false] and
+//! plots `hhc_held_out_mu.svg`, `hhc_held_out_cw.svg`), `ensemble` [none] and `ensemble_score` ["worst" or "mean"; "worst"] (further conditions whose
+//! plants, identified the same way, the GA scores every candidate on,
+//! [`crate::hhc::ga::tune::EnsemblePlant`]), `hold_trim` [false] and
 //! `hold_trim_relax` [0.5] (hold the mean thrust and hub moments at their trimmed values while
 //! HHC runs, [`crate::hhc::nonlinear::control::TrimHold`]). The case folder gets `plant/`, `design/`,
 //! `hhc_summary.csv` (`controller,component,baseline_4p,controlled_4p,reduction_pct,max_hhc_deg`),
@@ -43,7 +45,7 @@ use super::rotor_input::{
     condition, condition_spec, default_condition, default_dpsi, default_max_trim_revs, rotor_model,
 };
 use crate::error::InputError;
-use crate::hhc::ga::tune::gene_bounds;
+use crate::hhc::ga::tune::{gene_bounds, EnsembleScore};
 use crate::hhc::identify::fit::fit_report;
 use crate::hhc::nonlinear::held_out::{run_held_out, write_held_out, HeldOut};
 use crate::hhc::nonlinear::noise::SensorNoise;
@@ -102,11 +104,18 @@ struct Settings {
     #[serde(default)]
     held_out: Vec<String>,
     #[serde(default)]
+    ensemble: Vec<String>,
+    #[serde(default = "default_ensemble_score")]
+    ensemble_score: String,
+    #[serde(default)]
     hold_trim: bool,
     #[serde(default = "default_hold_trim_relax")]
     hold_trim_relax: f64,
 }
 
+fn default_ensemble_score() -> String {
+    "worst".into()
+}
 fn default_hold_trim_relax() -> f64 {
     0.5
 }
@@ -199,6 +208,21 @@ fn options(case: &CaseInput) -> Result<StudyOptions, InputError> {
     o.experiment.noise = noise;
     o.experiment.repeats = s.identify_repeats;
     o.run.noise = noise;
+    match EnsembleScore::parse(&s.ensemble_score) {
+        Some(e) => o.tune.ensemble_score = e,
+        None => {
+            return bad(format!(
+                "ensemble_score = {:?}: must be \"worst\" or \"mean\"",
+                s.ensemble_score
+            ))
+        }
+    }
+    for e in &s.ensemble {
+        let c = Condition::load(&condition_spec(e, case.base_dir)).map_err(|err| {
+            InputError(format!("{}: settings.hhc.ensemble: {}", case.label, err.0))
+        })?;
+        o.ensemble.push((e.clone(), c));
+    }
     if s.hold_trim {
         if !(s.hold_trim_relax > 0.0 && s.hold_trim_relax <= 1.0) {
             return bad(format!(
