@@ -25,18 +25,7 @@ use hhc::hhc::nonlinear::control::{self, run_controller, Controller};
 use hhc::hhc::nonlinear::study::{study, StudyOptions};
 use hhc::hhc::tmatrix::gain;
 use hhc::model::condition::Condition;
-use hhc::model::rotor::RotorModel;
 use nalgebra::{DMatrix, DVector};
-
-fn coarse() -> RotorModel {
-    let mut m = RotorModel::load("uh60a").unwrap();
-    let b = m.blade_structure.as_mut().unwrap();
-    b.elements = 4;
-    b.damping_s = common::TEST_STRUCTURAL_DAMPING_S;
-    m.hinges.lag_damping_n_m_s_per_rad = 1.0e4;
-    m.aero.dynamic_stall = false;
-    m
-}
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -44,7 +33,7 @@ fn norm(v: &[f64]) -> f64 {
 
 #[test]
 fn whole_chain_on_a_coarse_rotor_obeys_linear_theory() {
-    let m = coarse();
+    let m = common::coarse_uh60a();
     let c = Condition::load("c8513").unwrap();
     let mut o = StudyOptions {
         dpsi_deg: 8.0,

@@ -10,18 +10,6 @@ mod common;
 use hhc::hhc::nonlinear::study::{study, Stage, StudyOptions, SETTLED};
 use hhc::hhc::nonlinear::NonlinearError;
 use hhc::model::condition::Condition;
-use hhc::model::rotor::RotorModel;
-
-fn coarse() -> RotorModel {
-    let mut m = RotorModel::load("uh60a").unwrap();
-    let b = m.blade_structure.as_mut().unwrap();
-    b.elements = 4;
-    b.damping_s = common::TEST_STRUCTURAL_DAMPING_S;
-    // settles the cold start's lag swing within the trim's revolutions (tests/rotor_aeroelastic.rs)
-    m.hinges.lag_damping_n_m_s_per_rad = 1.0e4;
-    m.aero.dynamic_stall = false;
-    m
-}
 
 fn options(allow_unsettled: bool) -> StudyOptions {
     let mut o = StudyOptions {
@@ -39,7 +27,7 @@ fn options(allow_unsettled: bool) -> StudyOptions {
 
 #[test]
 fn an_unsettled_identification_is_an_error_unless_allowed() {
-    let m = coarse();
+    let m = common::coarse_uh60a();
     let c = Condition::load("c8513").unwrap();
     // both studies at once (the trim dominates; two cores)
     let mut reported = None;

@@ -314,3 +314,16 @@ pub fn aero_rotor(
         out.to_str().unwrap(),
     ])
 }
+
+/// The coarse UH-60A of the whole-study tests: 4 elements, the test damping, a stiff lag hinge
+/// damper (settles the cold start's lag swing within the trim's revolutions,
+/// tests/rotor_aeroelastic.rs) and static airfoil tables.
+pub fn coarse_uh60a() -> hhc::model::rotor::RotorModel {
+    let mut m = hhc::model::rotor::RotorModel::load("uh60a").unwrap();
+    let b = m.blade_structure.as_mut().unwrap();
+    b.elements = 4;
+    b.damping_s = TEST_STRUCTURAL_DAMPING_S;
+    m.hinges.lag_damping_n_m_s_per_rad = 1.0e4;
+    m.aero.dynamic_stall = false;
+    m
+}

@@ -69,6 +69,14 @@ pub(super) fn problem(r: &QuasiStaticRotor) -> LqgProblem {
     LqgProblem::from_plant(&plant, t_rev).unwrap()
 }
 
+/// The design problem of the test rotor and its LQG design with [`weights`].
+pub(super) fn designed(r: &QuasiStaticRotor) -> (LqgProblem, crate::hhc::lqg::LqgDesign) {
+    let p = problem(r);
+    let est = kalman(&p, &NoiseOptions::default()).unwrap();
+    let d = design(&p, &est, &weights()).unwrap();
+    (p, d)
+}
+
 pub(super) fn weights() -> Weights {
     Weights {
         alpha: [1.0; 6],
@@ -159,9 +167,7 @@ fn experiment_on_the_test_rotor_recovers_its_gain() {
 #[test]
 fn open_loop_reaches_the_static_optimum() {
     let r = rotor();
-    let p = problem(&r);
-    let est = kalman(&p, &NoiseOptions::default()).unwrap();
-    let d = design(&p, &est, &weights()).unwrap();
+    let (p, d) = designed(&r);
     let opts = RunOptions {
         revs: 4,
         ..RunOptions::default()
@@ -176,9 +182,7 @@ fn open_loop_reaches_the_static_optimum() {
 #[test]
 fn closed_loop_lqg_settles_on_the_static_optimum() {
     let r = rotor();
-    let p = problem(&r);
-    let est = kalman(&p, &NoiseOptions::default()).unwrap();
-    let d = design(&p, &est, &weights()).unwrap();
+    let (_, d) = designed(&r);
     let opts = RunOptions {
         revs: 80,
         steady_tol: 0.0,
@@ -198,9 +202,7 @@ fn closed_loop_lqg_settles_on_the_static_optimum() {
 #[test]
 fn t_matrix_converges_to_the_static_optimum() {
     let r = rotor();
-    let p = problem(&r);
-    let est = kalman(&p, &NoiseOptions::default()).unwrap();
-    let d = design(&p, &est, &weights()).unwrap();
+    let (p, d) = designed(&r);
     let opts = RunOptions {
         revs: 40,
         steady_tol: 0.0,
@@ -226,9 +228,7 @@ fn t_matrix_run(r: &QuasiStaticRotor, p: &LqgProblem, opts: &RunOptions) -> Cont
 #[test]
 fn runs_stop_once_steady_within_the_tolerance() {
     let r = rotor();
-    let p = problem(&r);
-    let est = kalman(&p, &NoiseOptions::default()).unwrap();
-    let d = design(&p, &est, &weights()).unwrap();
+    let (p, d) = designed(&r);
     let tol = 1e-3;
     let opts = RunOptions {
         revs: 40,
@@ -269,9 +269,7 @@ fn runs_stop_once_steady_within_the_tolerance() {
 #[test]
 fn compensator_sample_time_mismatch_is_input_error() {
     let r = rotor();
-    let p = problem(&r);
-    let est = kalman(&p, &NoiseOptions::default()).unwrap();
-    let d = design(&p, &est, &weights()).unwrap();
+    let (_, d) = designed(&r);
     let opts = RunOptions {
         sampling: Sampling::PerStep,
         ..RunOptions::default()

@@ -239,13 +239,7 @@ impl HarmonicOutputs {
 
     /// `y = [fz_c, fz_s, mx_c, mx_s, my_c, my_s]` (N, N m) over the last revolution.
     pub fn y(&self) -> [f64; 6] {
-        let mut y = [0.0; 6];
-        for (i, f) in self.filters.iter().enumerate() {
-            let (c, s) = f.harmonic(self.blades).unwrap_or((0.0, 0.0));
-            y[2 * i] = c;
-            y[2 * i + 1] = s;
-        }
-        y
+        harmonic_pairs(&self.filters, self.blades)
     }
 
     /// What the sensor measures: [`Self::y`] plus the noise's harmonics (the same without a
@@ -260,6 +254,17 @@ impl HarmonicOutputs {
             None => y,
         }
     }
+}
+
+/// The `blades`/rev cosine and sine of three filters (fz, mx, my), in the order of `y`.
+fn harmonic_pairs(filters: &[FourierFilter; 3], blades: usize) -> [f64; 6] {
+    let mut y = [0.0; 6];
+    for (i, f) in filters.iter().enumerate() {
+        let (c, s) = f.harmonic(blades).unwrap_or((0.0, 0.0));
+        y[2 * i] = c;
+        y[2 * i + 1] = s;
+    }
+    y
 }
 
 /// N/rev amplitudes `[fz, mx, my]` (N, N m) of a harmonic vector `y`.

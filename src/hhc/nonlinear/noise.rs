@@ -145,13 +145,7 @@ impl Sensor {
 
     /// The noise's N/rev harmonics `[fz_c, fz_s, mx_c, mx_s, my_c, my_s]` over the window.
     pub fn y(&self) -> [f64; 6] {
-        let mut y = [0.0; 6];
-        for (i, f) in self.filters.iter().enumerate() {
-            let (c, s) = f.harmonic(self.blades).unwrap_or((0.0, 0.0));
-            y[2 * i] = c;
-            y[2 * i + 1] = s;
-        }
-        y
+        super::harmonic_pairs(&self.filters, self.blades)
     }
 }
 

@@ -3,9 +3,8 @@
 //! exactly what it measured, and the closed loop and T-matrix read the noisy harmonics while the
 //! summary judges the noise-free ones.
 
-use super::tests::{conv, problem, rotor, weights, TRIM};
+use super::tests::{conv, designed, rotor, weights, TRIM};
 use super::*;
-use crate::hhc::lqg::{design, kalman, NoiseOptions};
 use crate::hhc::nonlinear::experiment::{run_experiment, Experiment, ExperimentOptions};
 use crate::hhc::nonlinear::noise::SensorNoise;
 use crate::hhc::nonlinear::Sampling;
@@ -85,9 +84,7 @@ fn experiment_noise_is_two_runs_over_the_root_of_the_repeats() {
 #[test]
 fn open_loop_acts_on_what_it_measured() {
     let r = rotor();
-    let p = problem(&r);
-    let est = kalman(&p, &NoiseOptions::default()).unwrap();
-    let d = design(&p, &est, &weights()).unwrap();
+    let (p, d) = designed(&r);
     let opts = RunOptions {
         revs: 4,
         noise: SensorNoise {
@@ -127,9 +124,7 @@ fn open_loop_acts_on_what_it_measured() {
 fn feedback_controllers_read_the_noisy_harmonics() {
     let r = rotor();
     let amp = amplitudes(&r.y0);
-    let p = problem(&r);
-    let est = kalman(&p, &NoiseOptions::default()).unwrap();
-    let d = design(&p, &est, &weights()).unwrap();
+    let (p, d) = designed(&r);
     let level = 0.02;
     let opts = RunOptions {
         revs: 40,

@@ -262,16 +262,9 @@ pub fn study(
     let exp = run_experiment(&tr.rotor, tr.trim_m, &tr.conv, &opts.experiment, &mut |i| {
         progress(Stage::Experiment(i))
     })?;
-    let settling = exp.noise_free.settling(exp.samples_per_rev());
-    if !opts.allow_unsettled && settling.is_none_or(|s| s.is_nan() || s > SETTLED) {
-        return Err(NonlinearError::Unsettled {
-            settling,
-            limit: SETTLED,
-        });
-    }
-    let (plant, _) = exp.plant(
-        &opts.method,
-        opts.order,
+    let (plant, settling) = settled_plant(
+        &exp,
+        opts,
         format!(
             "hhc::nonlinear::study: {:?}, order {}",
             opts.method, opts.order
@@ -324,6 +317,25 @@ pub fn study(
     })
 }
 
+/// The plant identified and reduced from experiment `exp` (`source`: its provenance) once its
+/// noise-free step responses are settled ([`SETTLED`]; an error unless the options allow an
+/// unsettled identification), and the settling.
+fn settled_plant(
+    exp: &Experiment,
+    opts: &StudyOptions,
+    source: String,
+) -> Result<(Plant, Option<f64>), NonlinearError> {
+    let settling = exp.noise_free.settling(exp.samples_per_rev());
+    if !opts.allow_unsettled && settling.is_none_or(|s| s.is_nan() || s > SETTLED) {
+        return Err(NonlinearError::Unsettled {
+            settling,
+            limit: SETTLED,
+        });
+    }
+    let (plant, _) = exp.plant(&opts.method, opts.order, source)?;
+    Ok((plant, settling))
+}
+
 /// The plant of ensemble member `label` at condition `c`: trimmed, identified and reduced as
 /// the study's own, and put as a design problem on its full model (the reduced one when the
 /// full model's sample time does not allow it).
@@ -345,16 +357,9 @@ fn ensemble_plant(
         &opts.experiment,
         &mut |_| {},
     )?;
-    let settling = exp.noise_free.settling(exp.samples_per_rev());
-    if !opts.allow_unsettled && settling.is_none_or(|s| s.is_nan() || s > SETTLED) {
-        return Err(NonlinearError::Unsettled {
-            settling,
-            limit: SETTLED,
-        });
-    }
-    let (plant, _) = exp.plant(
-        &opts.method,
-        opts.order,
+    let (plant, _) = settled_plant(
+        &exp,
+        opts,
         format!("hhc::nonlinear::study ensemble plant {label}"),
     )?;
     let problem = match LqgProblem::check_of(&plant, t_rev)? {
