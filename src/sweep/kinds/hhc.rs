@@ -45,7 +45,7 @@ use super::rotor_input::{
     condition, condition_spec, default_condition, default_dpsi, default_max_trim_revs, rotor_model,
 };
 use crate::error::InputError;
-use crate::hhc::ga::tune::{gene_bounds, EnsembleScore};
+use crate::hhc::ga::tune::{check_term_weight, gene_bounds, EnsembleScore};
 use crate::hhc::identify::fit::fit_report;
 use crate::hhc::nonlinear::held_out::{run_held_out, write_held_out, HeldOut};
 use crate::hhc::nonlinear::noise::SensorNoise;
@@ -103,6 +103,8 @@ struct Settings {
     identify_repeats: usize,
     #[serde(default)]
     held_out: Vec<String>,
+    #[serde(default)]
+    ga_sensitivity_weight: f64,
     #[serde(default)]
     ensemble: Vec<String>,
     #[serde(default = "default_ensemble_score")]
@@ -208,6 +210,13 @@ fn options(case: &CaseInput) -> Result<StudyOptions, InputError> {
     o.experiment.noise = noise;
     o.experiment.repeats = s.identify_repeats;
     o.run.noise = noise;
+    if let Err(m) = check_term_weight(s.ga_sensitivity_weight) {
+        return bad(format!(
+            "ga_sensitivity_weight = {}: {m}",
+            s.ga_sensitivity_weight
+        ));
+    }
+    o.tune.sensitivity_weight = s.ga_sensitivity_weight;
     match EnsembleScore::parse(&s.ensemble_score) {
         Some(e) => o.tune.ensemble_score = e,
         None => {
