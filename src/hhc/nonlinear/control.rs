@@ -76,8 +76,8 @@ impl TrimHold {
     }
 }
 
-/// Mean of hub components fz, mx, my over a recorded revolution.
-fn mean_targets(rev: &[(f64, [f64; 6])]) -> nalgebra::Vector3<f64> {
+/// Mean of hub components fz, mx, my over a recorded revolution (N, N m).
+pub fn mean_targets(rev: &[(f64, [f64; 6])]) -> nalgebra::Vector3<f64> {
     let n = rev.len().max(1) as f64;
     nalgebra::Vector3::from_fn(|i, _| rev.iter().map(|(_, h)| h[2 + i]).sum::<f64>() / n)
 }

@@ -104,10 +104,6 @@ pub struct Experiment {
     /// knowledge, for judging whether the record is long enough and how far the identified
     /// plant is from the rotor, never for the identification itself.
     pub noise_free: StepData,
-    /// The sensor noise of the experiment.
-    pub noise: SensorNoise,
-    /// Repeats averaged.
-    pub repeats: usize,
     /// Harmonics of the trimmed rotor at the step (N, N m).
     pub baseline_y: [f64; 6],
     /// Largest |y_i| seen, baseline included (N, N m): the output normalization.
@@ -249,8 +245,6 @@ pub fn run_experiment<R: HhcRotor>(
             amplitude: vec![a; 6],
             y: y_true,
         },
-        noise: opts.noise,
-        repeats: opts.repeats,
         baseline_y,
         y_max,
         u_max_rad: [a.abs(); 6],

@@ -33,8 +33,6 @@ pub struct HeldOut {
     pub mu: f64,
     /// Its C_W / sigma (NaN when given as a thrust).
     pub cw_over_sigma: f64,
-    /// The trimmed servo strokes (m, F, L, A).
-    pub trim_m: [f64; 3],
     /// Open loop, closed loop, T-matrix.
     pub runs: Vec<ControlRun>,
 }
@@ -65,7 +63,6 @@ pub fn run_held_out(
         label: label.to_string(),
         mu: c.advance_ratio.unwrap_or(f64::NAN),
         cw_over_sigma: c.target.cw_over_sigma.unwrap_or(f64::NAN),
-        trim_m: tr.trim_m,
         runs,
     })
 }
@@ -109,18 +106,19 @@ pub fn write_held_out(dir: &Path, design: &HeldOut, held: &[HeldOut]) -> anyhow:
         Ok(())
     })?;
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
-    let mut along_mu: Vec<&HeldOut> = all
-        .iter()
-        .map(|(h, _)| *h)
-        .filter(|h| close(h.cw_over_sigma, design.cw_over_sigma) && h.mu.is_finite())
-        .collect();
-    along_mu.sort_by(|a, b| a.mu.total_cmp(&b.mu));
-    let mut along_cw: Vec<&HeldOut> = all
-        .iter()
-        .map(|(h, _)| *h)
-        .filter(|h| close(h.mu, design.mu) && h.cw_over_sigma.is_finite())
-        .collect();
-    along_cw.sort_by(|a, b| a.cw_over_sigma.total_cmp(&b.cw_over_sigma));
+    // the conditions that share the design's `fixed` value, sorted by `x`
+    let along = |x: fn(&HeldOut) -> f64, fixed: fn(&HeldOut) -> f64| {
+        let mut v: Vec<&HeldOut> = all
+            .iter()
+            .map(|(h, _)| *h)
+            .filter(|h| close(fixed(h), fixed(design)) && x(h).is_finite())
+            .collect();
+        v.sort_by(|a, b| x(a).total_cmp(&x(b)));
+        v
+    };
+    let mu = |h: &HeldOut| h.mu;
+    let cw = |h: &HeldOut| h.cw_over_sigma;
+    let (along_mu, along_cw) = (along(mu, cw), along(cw, mu));
     let plot = |set: &[&HeldOut], x: fn(&HeldOut) -> f64, xl: &str, name: &str| {
         if set.len() < 2 {
             return Ok(());

@@ -216,11 +216,6 @@ impl HarmonicOutputs {
         });
     }
 
-    /// The attached sensor, if any.
-    pub fn sensor(&self) -> Option<&noise::Sensor> {
-        self.sensor.as_ref()
-    }
-
     /// Add the hub loads `hub` (frame H, N and N m) sampled at blade-1 azimuth `psi_rad` (and a
     /// sample of the sensor's noise).
     pub fn push(&mut self, psi_rad: f64, hub: &[f64; 6]) {

@@ -121,11 +121,6 @@ pub fn normal(rng: &mut ChaCha8Rng) -> f64 {
 }
 
 impl Sensor {
-    /// Per-sample standard deviations `[fz (N), mx, my (N m)]`.
-    pub fn sigma(&self) -> [f64; 3] {
-        self.sigma
-    }
-
     /// Draw one sample of noise at azimuth `psi_rad` into the noise filters.
     pub fn push(&mut self, psi_rad: f64) {
         for (f, s) in self.filters.iter_mut().zip(self.sigma) {

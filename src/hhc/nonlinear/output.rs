@@ -24,7 +24,7 @@
 //! hhc_hub_loads_<controller>.svg   last-revolution hub loads, baseline vs controlled
 //! ```
 
-use super::control::ControlRun;
+use super::control::{mean_targets, ControlRun};
 use super::{amplitudes, COMPONENT_NAMES, HUB_COMPONENTS};
 use crate::hhc::identify::fit::OUTPUT_UNITS;
 use crate::hhc::{INPUT_NAMES, OUTPUT_NAMES};
@@ -77,15 +77,8 @@ pub fn component_rows(r: &ControlRun) -> impl Iterator<Item = (&'static str, f64
 /// How HHC moved the trim in run `r`: the change of the mean fz from the baseline revolution to
 /// the last one, as a percentage of the baseline mean, and of the mean mx and my (N m).
 pub fn mean_hub_change(r: &ControlRun) -> [f64; 3] {
-    let mean = |rev: &[(f64, [f64; 6])], c: usize| {
-        rev.iter().map(|(_, h)| h[c]).sum::<f64>() / rev.len().max(1) as f64
-    };
-    let (b, l) = (&r.baseline_rev, &r.last_rev);
-    [
-        100.0 * (mean(l, 2) - mean(b, 2)) / mean(b, 2),
-        mean(l, 3) - mean(b, 3),
-        mean(l, 4) - mean(b, 4),
-    ]
+    let (b, l) = (mean_targets(&r.baseline_rev), mean_targets(&r.last_rev));
+    [100.0 * (l[0] - b[0]) / b[0], l[1] - b[1], l[2] - b[2]]
 }
 
 /// The largest peak-to-peak force (N) over the blades of load `load` (0 pitch link, 1 damper) in

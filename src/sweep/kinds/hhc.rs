@@ -302,7 +302,6 @@ fn held_out(
         label: s.condition.clone(),
         mu: c.advance_ratio.unwrap_or(f64::NAN),
         cw_over_sigma: c.target.cw_over_sigma.unwrap_or(f64::NAN),
-        trim_m: summary.trimmed.trim_m,
         runs: summary.runs.clone(),
     };
     write_held_out(out, &design, &held)
