@@ -110,6 +110,7 @@ fn run_from_cyclic_strokes_ramps_the_cyclic_on() {
         settle_revs: 0,
         revs: 1,
         command: None,
+        backend: hhc::compute::Backend::Auto,
     };
     let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
     assert_eq!(run.steps.steps.len(), 180);
@@ -256,6 +257,7 @@ fn c8513_run_with(
         settle_revs,
         revs,
         command: None,
+        backend: hhc::compute::Backend::Auto,
     };
     let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
     (m, run)

@@ -188,23 +188,27 @@ fn hover_thrust_against_the_rigid_free_wake_and_peters_he() {
     // Means over the last 6 of 12 revolutions, on a wake of 8 trailers and 4 revolutions (a
     // 1.5-revolution hover wake ends about 5 m under the disk: with the inflow taken at the
     // lifting line's collocation points since 2026-12-25 its thrust swung between 74 and 122
-    // kN). Measured: revolution means 85.8-97.7 kN after the wake reached its length, the
-    // swing of the last six 10.5 kN (11 %); a growing oscillation would exceed 25 %.
+    // kN). Measured with the blades seeing the wake through the one-chord interaction core
+    // (wake.bvi_core_over_c = 1, the default since 2026-12-25): revolution means 87.5-89.8 kN
+    // over the last six, a swing of 2.3 kN (2.6 %; the issue asks 1 %); with the filaments' own
+    // 0.1 c cores: 85.8-97.7 kN, 10.5 kN (11 %). A growing oscillation would exceed 6 %.
     assert!(
-        dt_fw.abs() < 0.25 * t_fw,
+        dt_fw.abs() < 0.06 * t_fw,
         "the elastic free wake's thrust swings by {dt_fw} N"
     );
-    // The rigid-blade wake at the elastic blade's pitch at 0.75 R and coning: 77.2-79.0 kN, 15-17 %
-    // under the elastic rotor's 93.4 kN (a rounding-level change of that pitch moved it by 2 %:
-    // the rigid hover wake is not periodic either) (with the inflow taken at the stations, until
-    // 2026-12-25: 94.7 against 89.7 kN). The difference is open (issue #26); both carry a tip
-    // vortex, so both stay under Peters-He without tip loss.
+    // The rigid-blade wake at the elastic blade's pitch at 0.75 R and coning: 80.3 kN, 9.8 %
+    // under the elastic rotor's 89.1 kN (with the filament cores at the elastic blades: 77.2-79.0
+    // against 93.4 kN, 15-17 %; the rigid hover wake is not periodic either, a rounding-level
+    // change of its pitch moved it by 2 %). The rigid lifting line sees the wake through the
+    // filament cores. The difference is open (issue #26); both carry a tip vortex, so both stay
+    // under Peters-He without tip loss.
     assert!(t_rigid < t_ph, "rigid {t_rigid} vs Peters-He {t_ph}");
     // Peters-He (no tip loss) carries more thrust than the wake with its tip vortex (measured
     // +2.8 % and +5.1 % on the Davis blade; +1.3 % with the collocation-point inflow and the
-    // implicit near wake), by less than the 3-8 % a Prandtl tip loss takes off a hovering rotor.
-    // The elastic free wake's 6-revolution mean scatters by a few per cent (the swing above), so
-    // the lower bound is that scatter, -3 %, until the coupled wake is periodic (issue #26).
+    // implicit near wake, +6.2 % with the interaction core), by less than the 3-8 % a Prandtl
+    // tip loss takes off a hovering rotor. The elastic free wake's 6-revolution mean scatters by
+    // a few per cent (the swing above), so the lower bound is that scatter, -3 %, until the
+    // coupled hover wake is periodic (issue #26).
     let d = (t_ph - t_fw) / t_fw;
     assert!(
         d > -0.03 && d < 0.08,
@@ -226,6 +230,7 @@ fn c8513_thrust_by_revolution(inflow: InflowModel, revs: usize) -> Vec<f64> {
         settle_revs: 3,
         revs,
         command: None,
+        backend: hhc::compute::Backend::Auto,
     };
     let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
     let n = run.steps_per_rev;
@@ -241,8 +246,9 @@ fn c8513_thrust_by_revolution(inflow: InflowModel, revs: usize) -> Vec<f64> {
 /// the blades flew into a wake that stayed under the rotor: 30-40 kN, swinging by +-15 % from
 /// one revolution to the next, against 79 kN with Peters-He. Now the revolution means are
 /// periodic and the thrust is below Peters-He's (79.2 kN). Measured with the inflow at the
-/// lifting line's collocation points, re-evaluated every rotor step, and the implicit near wake
-/// (2026-12-25): 68.9-70.2 kN (-12 %, swing 1.9 %); with the inflow taken at the stations and
+/// lifting line's collocation points, re-evaluated every rotor step, the implicit near wake and
+/// the one-chord interaction core (2026-12-25): 71.2-71.3 kN (-10 %, swing 0.15 %); without the
+/// core 68.9-70.2 kN (-12 %, swing 1.9 %); with the inflow taken at the stations and
 /// held over a wake step, until then: 63.6-64.2 kN (-20 %). The rigid-blade `hhc aero rotor`
 /// at the same controls and no flapping: free wake 110.0 kN against Peters-He 122.0 kN (-10 %).
 /// Holds: the swing of the recorded revolution means under 3 % of their mean, and the free
@@ -379,13 +385,42 @@ fn wake_with_a_moved_front_reduces_to_the_wake() {
     ] {
         pts.push(p);
     }
-    let a = w.induced_at(&pts).unwrap();
+    // the blades' view of the wake: its segments from the roll-up age on with the interaction
+    // core (wake.bvi_core_over_c, default 1)
+    let a = w.induced_at_blades(&pts).unwrap();
     let b = w.induced_at_with_front(&front, &pts).unwrap();
     for (x, y) in a.iter().zip(&b) {
         for c in 0..3 {
             assert!((x[c] - y[c]).abs() < 1e-12, "{x:?} vs {y:?}");
         }
     }
+    // the interaction core changes the velocity near the wake, not 900 m away; without it
+    // the blades see the wake itself
+    let own = w.induced_at(&pts).unwrap();
+    let rel = |i: usize| {
+        let d = (0..3)
+            .map(|c| (a[i][c] - own[i][c]).abs())
+            .fold(0.0, f64::max);
+        d / (0..3).map(|c| own[i][c].abs()).fold(0.0, f64::max)
+    };
+    eprintln!(
+        "interaction core: relative change {:.2e} {:.2e} {:.2e} near the disk, {:.2e} at 900 m",
+        rel(0),
+        rel(1),
+        rel(2),
+        rel(3)
+    );
+    assert!((0..3).any(|i| rel(i) > 1e-3) && rel(3) < 1e-6);
+    let mut opts0 = opts;
+    opts0.physics.bvi_core_over_c = 0.0;
+    let mut w0 = FreeWake::new(&m, &opts0, Evaluator::DirectF64).unwrap();
+    for _ in 0..10 {
+        w0.step().unwrap();
+    }
+    assert_eq!(
+        w0.induced_at_blades(&pts).unwrap(),
+        w0.induced_at(&pts).unwrap()
+    );
     // rotate the front by 4 deg about the shaft
     let (s, c) = 4f64.to_radians().sin_cos();
     let moved: Vec<[f64; 3]> = front
@@ -412,4 +447,75 @@ fn wake_with_a_moved_front_reduces_to_the_wake() {
         w.induced_at_with_front(&moved[1..], &pts).is_err(),
         "a front of the wrong length is refused"
     );
+}
+
+/// Issue #26, item 1: the coupled free wake at c8513 is periodic. The coarse rotor (4 elements,
+/// 4 deg rotor steps, static tables) from the cold-start strokes on the wake the embedded rotor
+/// flies (8 trailers, a 4-revolution wake, the one-chord blade-vortex interaction core of the
+/// defaults), with 8 deg wake steps. Measured (release build): revolution means 84.55 / 84.62 /
+/// 84.76 / 84.78 / 84.54 kN over revolutions 4-8 (0.3 % over the last three); the 4/rev
+/// hub-load vectors of the last three within 12 % (fz, 0.7 kN), 10 % (mx) and 4 % (my) of their
+/// mean. With the blades seeing the wake through the filaments' 0.1 c cores (bvi_core_over_c =
+/// 0) the full rotor's means swing by 8 % and its 4/rev phases by up to 180 deg (docs/rotor.md).
+/// Holds: the last three revolution means within 1 % (the issue's bound) and every 4/rev vector
+/// of the last three within 30 % of their mean.
+#[test]
+fn c8513_coupled_wake_is_periodic() {
+    use hhc::rotor::history::{run_rotor, RunSpec};
+    let mut m = coarse(InflowModel::FreeWake);
+    let defaults = hhc::model::rotor::WakePhysics::default();
+    m.wake = common::wake_opts(8, 4.0, 8.0);
+    assert_eq!(m.wake.physics.bvi_core_over_c, defaults.bvi_core_over_c);
+    assert!(defaults.bvi_core_over_c >= 1.0);
+    let c = Condition::load("c8513").unwrap();
+    let spec = RunSpec {
+        u0_m: cold_start_servo(&m, &c).unwrap(),
+        dpsi_deg: DPSI,
+        settle_revs: 0,
+        revs: 8,
+        command: None,
+        backend: hhc::compute::Backend::Auto,
+    };
+    let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
+    let n = run.steps_per_rev;
+    let revs: Vec<hhc::rotor::run::Revolution> = run
+        .steps
+        .steps
+        .chunks(n)
+        .map(|s| hhc::rotor::run::Revolution { steps: s.to_vec() })
+        .collect();
+    let last = &revs[revs.len() - 3..];
+    let means: Vec<f64> = last.iter().map(|r| r.mean_hub()[2]).collect();
+    let mean = means.iter().sum::<f64>() / 3.0;
+    let spread = means.iter().cloned().fold(f64::MIN, f64::max)
+        - means.iter().cloned().fold(f64::MAX, f64::min);
+    eprintln!("c8513 revolution means of the last three revolutions: {means:.0?} N");
+    assert!(
+        spread <= 0.01 * mean,
+        "revolution means spread by {spread:.0} N of {mean:.0} N"
+    );
+    for (c, name) in [(2, "fz"), (3, "mx"), (4, "my")] {
+        let z: Vec<(f64, f64)> = last
+            .iter()
+            .map(|r| {
+                let h = r.hub_harmonics(c, 4);
+                let (_, a, b) = h.iter().find(|(k, _, _)| *k == 4).copied().unwrap();
+                (a, b)
+            })
+            .collect();
+        let zm = (
+            z.iter().map(|p| p.0).sum::<f64>() / 3.0,
+            z.iter().map(|p| p.1).sum::<f64>() / 3.0,
+        );
+        let mag = zm.0.hypot(zm.1);
+        let worst = z
+            .iter()
+            .map(|p| (p.0 - zm.0).hypot(p.1 - zm.1))
+            .fold(0.0, f64::max);
+        eprintln!("4/rev {name}: {z:.0?}, mean amplitude {mag:.0}, worst departure {worst:.0}");
+        assert!(
+            worst <= 0.3 * mag,
+            "4/rev {name} departs by {worst:.0} from its mean amplitude {mag:.0}"
+        );
+    }
 }

@@ -206,7 +206,13 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
     }
     let t0 = std::time::Instant::now();
     let mut progress = super::rotor::print_trim_progress(t0);
-    let tr = trimmed_rotor(&m, &cond, a.rotor.dpsi_deg, a.max_trim_revs, &mut progress)?;
+    let tr = trimmed_rotor(
+        &m,
+        &cond,
+        (a.rotor.dpsi_deg, a.max_trim_revs),
+        a.rotor.backend.backend,
+        &mut progress,
+    )?;
     if a.hold_trim {
         opts.hold_trim = Some(TrimHold {
             jacobian: tr.jacobian,

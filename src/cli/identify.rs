@@ -93,6 +93,8 @@ pub struct IdentifyArgs {
     /// ERA: keep Hankel singular values above this fraction of the largest.
     #[arg(long, default_value_t = 1e-6)]
     pub era_threshold: f64,
+    #[command(flatten)]
+    pub backend: super::BackendArg,
 }
 
 #[derive(Debug, Deserialize)]
@@ -303,7 +305,13 @@ fn run_rotor(a: &IdentifyArgs, method: &Method) -> anyhow::Result<i32> {
         .map_err(|e| bad_input(format!("--sensor-noise / --repeats: {e}")))?;
     let t0 = std::time::Instant::now();
     let mut progress = super::rotor::print_trim_progress(t0);
-    let tr = trimmed_rotor(&m, &cond, a.dpsi_deg, a.max_trim_revs, &mut progress)?;
+    let tr = trimmed_rotor(
+        &m,
+        &cond,
+        (a.dpsi_deg, a.max_trim_revs),
+        a.backend.backend,
+        &mut progress,
+    )?;
     let exp = run_experiment(&tr.rotor, tr.trim_m, &tr.conv, &opts, &mut |i| {
         let what = if i == 0 {
             "baseline"

@@ -57,6 +57,8 @@ pub struct TrimmedRotorArgs {
     /// Azimuth step (deg); must divide 360.
     #[arg(long, default_value_t = 2.0)]
     pub dpsi_deg: f64,
+    #[command(flatten)]
+    pub backend: super::BackendArg,
 }
 
 pub fn run(c: RotorCommand) -> anyhow::Result<i32> {

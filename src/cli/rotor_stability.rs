@@ -89,6 +89,7 @@ pub fn run_stability(a: StabilityArgs) -> anyhow::Result<i32> {
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let aopts = AeroelasticOptions {
         dpsi_deg: dpsi,
+        backend: a.rotor.backend.backend,
         ..Default::default()
     };
     let rotor: AeroelasticRotor = match servo {

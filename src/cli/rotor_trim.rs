@@ -50,6 +50,8 @@ pub struct RunArgs {
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub backend: super::BackendArg,
 }
 
 fn out_dir(p: &Path) -> anyhow::Result<()> {
@@ -72,6 +74,7 @@ pub fn run_trim(a: TrimArgs) -> anyhow::Result<i32> {
     out_dir(&a.out)?;
     let aopts = AeroelasticOptions {
         dpsi_deg: r.dpsi_deg,
+        backend: r.backend.backend,
         ..Default::default()
     };
     let t0 = std::time::Instant::now();
@@ -129,6 +132,7 @@ pub fn run_run(a: RunArgs) -> anyhow::Result<i32> {
         settle_revs: a.settle_revs,
         revs: a.revs,
         command: cmd.as_ref(),
+        backend: a.backend.backend,
     };
     spec.validate()
         .map_err(|e| bad_input(format!("hhc rotor run: {}", e.0)))?;

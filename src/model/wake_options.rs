@@ -289,6 +289,15 @@ pub struct WakePhysics {
     /// its core without bound (25.6 m was seen on an 8.2 m rotor); a core larger than a fraction
     /// of the rotor radius is no longer a vortex core.
     pub max_core_radius_over_r: f64,
+    /// Blade-vortex interaction core / local chord: the elastic rotor's blades see every wake
+    /// segment from the roll-up age on with a core radius of at least this times the chord at
+    /// its station (0 = the filaments' own cores). A lifting line cannot resolve a vortex within
+    /// about a chord of it (the real section averages the vortex's downwash over its chord);
+    /// lifting-line codes use an enlarged core there (docs/rotor.md). The wake's own motion
+    /// keeps the physical cores. Default 1: at 0.25 and 0.5 the coupled UH-60A's revolution
+    /// means at c8513 swing by 8 % and 1.5 %, at 1 by 0.5 % (docs/rotor.md). The rigid-blade
+    /// wake (`hhc wake`, `hhc aero rotor`) does not use it.
+    pub bvi_core_over_c: f64,
     /// Tip-vortex self-induction: "segments" (default) or "kelvin".
     pub self_induction: WakeSelfInduction,
     /// Wake age (deg) at which the trailed vorticity outboard of the circulation peak rolls up
@@ -348,6 +357,7 @@ impl Default for WakePhysics {
             core_radius_over_c: 0.1,
             squire_a1: 2e-4,
             max_core_radius_over_r: 0.25,
+            bvi_core_over_c: 1.0,
             self_induction: WakeSelfInduction::Segments,
             rollup_age_deg: 30.0,
             rollup_peak_max_r_over_r: 1.0,
@@ -387,6 +397,7 @@ struct WakeFile {
     core_radius_over_c: Option<f64>,
     squire_a1: Option<f64>,
     max_core_radius_over_r: Option<f64>,
+    bvi_core_over_c: Option<f64>,
     self_induction: Option<WakeSelfInduction>,
     rollup_age_deg: Option<f64>,
     rollup_peak_max_r_over_r: Option<f64>,
@@ -454,6 +465,7 @@ impl TryFrom<WakeFile> for WakeOptions {
             core_radius_over_c: f.core_radius_over_c.unwrap_or(p.core_radius_over_c),
             squire_a1: f.squire_a1.unwrap_or(p.squire_a1),
             max_core_radius_over_r: f.max_core_radius_over_r.unwrap_or(p.max_core_radius_over_r),
+            bvi_core_over_c: f.bvi_core_over_c.unwrap_or(p.bvi_core_over_c),
             self_induction: f.self_induction.unwrap_or(p.self_induction),
             rollup_age_deg: f.rollup_age_deg.unwrap_or(p.rollup_age_deg),
             rollup_peak_max_r_over_r: f
@@ -530,6 +542,14 @@ impl WakeOptions {
             return bad(
                 "core_radius_over_c",
                 format!("{} must be in (0, 2]", self.physics.core_radius_over_c),
+            );
+        }
+        if !(self.physics.bvi_core_over_c.is_finite()
+            && (0.0..=2.0).contains(&self.physics.bvi_core_over_c))
+        {
+            return bad(
+                "bvi_core_over_c",
+                format!("{} must be in [0, 2]", self.physics.bvi_core_over_c),
             );
         }
         if !(self.physics.squire_a1.is_finite() && self.physics.squire_a1 >= 0.0) {

@@ -117,6 +117,8 @@ pub struct AeroelasticOptions {
     /// one revolution costs 1.61 s at 1e-8 (4.0 Newton iterations per step) against 2.21 s at
     /// 1e-10 (5.6 iterations), one core.
     pub newton_tol: f64,
+    /// Where the free wake's Biot-Savart sums run (`aero.inflow = "free-wake"`; `--backend`) [auto].
+    pub backend: crate::compute::Backend,
 }
 
 impl AeroelasticOptions {
@@ -144,6 +146,7 @@ impl Default for AeroelasticOptions {
             dpsi_deg: 2.0,
             rho_inf: 0.8,
             newton_tol: 1e-8,
+            backend: crate::compute::Backend::Auto,
         }
     }
 }
@@ -333,7 +336,15 @@ impl AeroelasticRotor {
                             .collect()
                     })
                     .collect();
-                let w = WakeInflow::new(m, flight, every, &rotor.system, &rotor.blades, refs)?;
+                let w = WakeInflow::new(
+                    m,
+                    flight,
+                    every,
+                    opts.backend,
+                    &rotor.system,
+                    &rotor.blades,
+                    refs,
+                )?;
                 Inflow::Wake(Box::new(w))
             }
         };

@@ -93,6 +93,8 @@ pub struct RunSpec<'a> {
     pub revs: usize,
     /// Servo increments over the recorded march (none: held at `u0_m`).
     pub command: Option<&'a ServoTable>,
+    /// Where a free wake's Biot-Savart sums run.
+    pub backend: crate::compute::Backend,
 }
 
 impl RunSpec<'_> {
@@ -157,6 +159,7 @@ pub fn run_rotor(
     let u0 = spec.u0_m;
     let aopts = AeroelasticOptions {
         dpsi_deg: spec.dpsi_deg,
+        backend: spec.backend,
         ..Default::default()
     };
     let mut r = start_at_strokes(m, c, u0, aopts)?;

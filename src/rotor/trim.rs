@@ -132,6 +132,20 @@ pub struct TrimRecord {
     pub phase: TrimPhase,
 }
 
+impl TrimRecord {
+    /// One line for a progress display: the revolution, its purpose and the normalized errors.
+    pub fn describe(&self) -> String {
+        format!(
+            "trim rev {} ({}): thrust error {:+.2e}, moment errors {:+.2e} {:+.2e}",
+            self.rev,
+            self.phase.label(),
+            self.error[0],
+            self.error[1],
+            self.error[2]
+        )
+    }
+}
+
 /// Purpose of a measured revolution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TrimPhase {

@@ -201,16 +201,17 @@ fn lifting_line(
 impl WakeInflow {
     /// The driven wake of `m` in the flight state `flight` on the rotor `sys` (its present
     /// configuration gives the start's lifting line), stepped every `every` rotor steps
-    /// ([`steps_per_wake_step`]), with the aerodynamic stations of each blade.
+    /// ([`steps_per_wake_step`]), its Biot-Savart sums on `backend`, with the aerodynamic
+    /// stations of each blade.
     pub(super) fn new(
         m: &RotorModel,
         flight: &Flight,
         every: usize,
+        backend: crate::compute::Backend,
         sys: &System,
         blades: &[BladeHandles],
         stations: Vec<Vec<StationRef>>,
     ) -> Result<Self, AeroError> {
-        let backend = crate::compute::Backend::from_env()?;
         let eval = Evaluator::for_options(&m.wake, backend);
         // The wake convects with the free stream of the flight state the rotor flies, not with
         // the rotor file's own `[flight]` (a trim or run takes its condition from elsewhere).
@@ -354,7 +355,7 @@ impl WakeInflow {
         // The induced velocity at the lifting line's collocation points (panel midpoints of
         // the deformed lifting line) with the circulation just shed.
         let cp = self.colloc_points(&nodes, nb, np);
-        let v = self.wake.induced_at(&cp).map_err(wake_err)?;
+        let v = self.wake.induced_at_blades(&cp).map_err(wake_err)?;
         let mut v = finite(v, step)?;
         if self.implicit {
             let relax = self.relax;

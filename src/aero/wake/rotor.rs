@@ -264,20 +264,32 @@ impl FreeWake {
 
     /// Build the segments of the current wake for `pos` (with `count` valid ages).
     fn segments(&self, pos: &[[f64; 3]], count: usize) -> Segments<f64> {
-        self.segments_from(pos, count, None)
+        self.segments_from(pos, count, None, false)
     }
 
     /// The segments of [`Self::segments`]; with `front` (lifting-line nodes, index `b *
     /// trailers + m`) the bound vortex lies on `front` instead of the age-0 nodes and the
     /// trailers continue from `front` to the age-0 nodes with the age-0 rings' strengths: the
     /// blades moved on since the last wake step, their newest rings stretched to follow them.
+    /// With `blade_view` the segments are those the blades see: every segment at an age of at
+    /// least [`Self::bvi_age`] carries a core of at least `wake.bvi_core_over_c` x the chord at
+    /// its filament's station ([`Self::blade_core`]).
     fn segments_from(
         &self,
         pos: &[[f64; 3]],
         count: usize,
         front: Option<&[[f64; 3]]>,
+        blade_view: bool,
     ) -> Segments<f64> {
         let (nb, nt, np, na) = (self.nb(), self.nt(), self.np(), self.n_age);
+        let jb = self.bvi_age();
+        let core = |m: usize, j: usize, rc: f64| {
+            if blade_view && j >= jb {
+                rc.max(self.blade_core(m))
+            } else {
+                rc
+            }
+        };
         let mut s = Segments::with_capacity(nb * nt * (count + 1));
         let ring = |b: usize, k: isize, j: usize| self.ring_at(b, k, j);
         for b in 0..nb {
@@ -317,7 +329,7 @@ impl FreeWake {
                     if a == c {
                         continue;
                     }
-                    s.push(a, c, g, self.rc[f * na + j]);
+                    s.push(a, c, g, core(m, j, self.rc[f * na + j]));
                 }
             }
             // Roll-up connectors: the spanwise vorticity where the sheet outboard of the peak
@@ -329,7 +341,7 @@ impl FreeWake {
                     let (f0, f1) = (b * nt + k, b * nt + k + 1);
                     let g = ring(b, k as isize, jr) - ring(b, k as isize, jr - 1);
                     if g != 0.0 {
-                        let rc = self.rc[f0 * na + jr.min(count - 2)];
+                        let rc = core(k, jr, self.rc[f0 * na + jr.min(count - 2)]);
                         s.push(pos[f0 * na + jr], pos[f1 * na + jr], g, rc);
                     }
                 }
@@ -347,7 +359,7 @@ impl FreeWake {
                             pos[f0 * na + jf],
                             pos[f1 * na + jf],
                             g,
-                            self.rc[f0 * na + jf],
+                            core(k, jf, self.rc[f0 * na + jf]),
                         );
                     }
                 }
@@ -360,7 +372,7 @@ impl FreeWake {
                         if g == 0.0 {
                             continue;
                         }
-                        let rc = self.rc[f0 * na + j.min(count - 2)];
+                        let rc = core(k, j, self.rc[f0 * na + j.min(count - 2)]);
                         s.push(pos[f0 * na + j], pos[f1 * na + j], g, rc);
                     }
                 }
@@ -369,7 +381,8 @@ impl FreeWake {
                 for j in self.n_free + 1..count.saturating_sub(1) {
                     let g = ring(b, np as isize - 1, j) - ring(b, np as isize - 1, j - 1);
                     if g != 0.0 {
-                        s.push(pos[fr * na + j], pos[ft * na + j], g, self.rc[ft * na + j]);
+                        let rc = core(nt - 1, j, self.rc[ft * na + j]);
+                        s.push(pos[fr * na + j], pos[ft * na + j], g, rc);
                     }
                 }
             }
@@ -429,6 +442,19 @@ impl FreeWake {
             g,
             rc,
         )
+    }
+
+    /// The first wake age (steps) at which the blades see the wake through the blade-vortex
+    /// interaction core: the roll-up age, at least one step (the lifting line's own near wake,
+    /// younger, keeps its filament cores).
+    pub(super) fn bvi_age(&self) -> usize {
+        self.n_rollup.max(1)
+    }
+
+    /// The blade-vortex interaction core (m) at the station of node m:
+    /// `wake.bvi_core_over_c` x its chord (0: the filaments' own cores).
+    pub(super) fn blade_core(&self, m: usize) -> f64 {
+        self.opts.physics.bvi_core_over_c * self.span.node_chord_m[m]
     }
 
     /// Initial (age 0) core radius (m) of trailed filament m of a blade:
@@ -758,6 +784,14 @@ impl FreeWake {
             .induce(&self.current_segments(), pts, self.opts.physics.core)?)
     }
 
+    /// Induced velocity (m/s) at points on the blades (`pts`, the driven wake's collocation
+    /// points): [`Self::induced_at`] with the blade-vortex interaction core
+    /// (`wake.bvi_core_over_c`) on every segment from the roll-up age on.
+    pub fn induced_at_blades(&self, pts: &Points<f64>) -> Result<Vec<[f64; 3]>, WakeError> {
+        let seg = self.segments_from(&self.lattice.pos, self.lattice.count, None, true);
+        Ok(self.eval.induce(&seg, pts, self.opts.physics.core)?)
+    }
+
     /// Induced velocity (m/s) at `pts` from the current wake with the blades' lifting lines
     /// moved on to `front` (index `b * trailers + m`, m, frame H) since the last step
     /// ([`Self::segments_from`]): between the wake steps of a driven wake.
@@ -773,7 +807,7 @@ impl FreeWake {
                 self.nb() * self.nt()
             ))));
         }
-        let seg = self.segments_from(&self.lattice.pos, self.lattice.count, Some(front));
+        let seg = self.segments_from(&self.lattice.pos, self.lattice.count, Some(front), true);
         Ok(self.eval.induce(&seg, pts, self.opts.physics.core)?)
     }
 

@@ -51,9 +51,13 @@ pub fn run_held_out(
     opts: &StudyOptions,
     progress: &mut (dyn FnMut(Stage) + Send),
 ) -> Result<HeldOut, NonlinearError> {
-    let tr = trimmed_rotor(m, c, opts.dpsi_deg, opts.max_trim_revs, &mut |r| {
-        progress(Stage::Trim(r))
-    })?;
+    let tr = trimmed_rotor(
+        m,
+        c,
+        (opts.dpsi_deg, opts.max_trim_revs),
+        opts.backend,
+        &mut |r| progress(Stage::Trim(r)),
+    )?;
     let problem = LqgProblem::from_plant(plant, sample_time_s)?;
     let run = opts.run_options(&tr);
     let controllers = design_controllers(&problem, plant, design, &run)?;

@@ -52,18 +52,20 @@ impl std::fmt::Debug for TrimmedRotor {
 }
 
 /// Build and trim the coupled rotor of `m` in condition `c` (azimuth step `dpsi_deg`, at most
-/// `max_revs` trim revolutions); `progress` sees every trim revolution.
+/// `max_revs` trim revolutions, a free wake's sums on `backend`); `progress` sees every trim
+/// revolution.
 pub fn trimmed_rotor(
     m: &RotorModel,
     c: &Condition,
-    dpsi_deg: f64,
-    max_revs: usize,
+    (dpsi_deg, max_revs): (f64, usize),
+    backend: crate::compute::Backend,
     progress: &mut dyn FnMut(&TrimRecord),
 ) -> Result<TrimmedRotor, NonlinearError> {
     let kin = SwashplateKinematics::from_model(m).map_err(rotor_err)?;
     let conv = HhcConversion::new(kin)?;
     let aopts = AeroelasticOptions {
         dpsi_deg,
+        backend,
         ..Default::default()
     };
     let topts = TrimOptions {
@@ -109,6 +111,9 @@ pub struct StudyOptions {
     /// Go on with an identification whose step responses have not settled ([`SETTLED`]) [false:
     /// that is an error, [`NonlinearError::Unsettled`]].
     pub allow_unsettled: bool,
+    /// Where the free wake's Biot-Savart sums run (a rotor with `aero.inflow = "free-wake"`)
+    /// [auto]; the GA's fitness backend is `tune.backend`.
+    pub backend: crate::compute::Backend,
 }
 
 impl Default for StudyOptions {
@@ -128,6 +133,7 @@ impl Default for StudyOptions {
             allow_unsettled: false,
             hold_trim_relax: None,
             ensemble: Vec::new(),
+            backend: crate::compute::Backend::Auto,
         }
     }
 }
@@ -180,14 +186,7 @@ impl Stage<'_> {
     /// One line for a progress display.
     pub fn describe(&self) -> String {
         match self {
-            Stage::Trim(r) => format!(
-                "trim rev {} ({}): thrust error {:+.2e}, moment errors {:+.2e} {:+.2e}",
-                r.rev,
-                r.phase.label(),
-                r.error[0],
-                r.error[1],
-                r.error[2]
-            ),
+            Stage::Trim(r) => r.describe(),
             Stage::Experiment(0) => "identification: baseline run done".into(),
             Stage::Experiment(i) => format!("identification: input {i} of 6 done"),
             Stage::Design { settling } => format!(
@@ -256,9 +255,13 @@ pub fn study(
             return Err(InputError(format!("hold_trim relax = {r}: must be in (0, 1]")).into());
         }
     }
-    let tr = trimmed_rotor(m, c, opts.dpsi_deg, opts.max_trim_revs, &mut |r| {
-        progress(Stage::Trim(r))
-    })?;
+    let tr = trimmed_rotor(
+        m,
+        c,
+        (opts.dpsi_deg, opts.max_trim_revs),
+        opts.backend,
+        &mut |r| progress(Stage::Trim(r)),
+    )?;
     let exp = run_experiment(&tr.rotor, tr.trim_m, &tr.conv, &opts.experiment, &mut |i| {
         progress(Stage::Experiment(i))
     })?;
@@ -347,9 +350,13 @@ fn ensemble_plant(
     t_rev: f64,
     progress: &mut (dyn FnMut(Stage) + Send),
 ) -> Result<EnsemblePlant, NonlinearError> {
-    let tr = trimmed_rotor(m, c, opts.dpsi_deg, opts.max_trim_revs, &mut |r| {
-        progress(Stage::Trim(r))
-    })?;
+    let tr = trimmed_rotor(
+        m,
+        c,
+        (opts.dpsi_deg, opts.max_trim_revs),
+        opts.backend,
+        &mut |r| progress(Stage::Trim(r)),
+    )?;
     let exp = run_experiment(
         &tr.rotor,
         tr.trim_m,

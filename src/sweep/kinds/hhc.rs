@@ -367,7 +367,10 @@ impl Study for Hhc {
         condition(case, "hhc", &s.condition).map(|_| ())
     }
     fn run(&self, case: &CaseInput, out: &Path, ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
-        let o = options(case)?;
+        let mut o = options(case)?;
+        // the run's `--backend`: the free wake's sums and the GA's fitness
+        o.backend = ctx.backend;
+        o.tune.backend = ctx.backend;
         let m = rotor_model(case)?;
         let s: Settings = case.settings_as("hhc")?;
         let c = condition(case, "hhc", &s.condition)?;

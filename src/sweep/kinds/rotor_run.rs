@@ -61,6 +61,7 @@ fn prepare(case: &CaseInput) -> Result<Prepared, InputError> {
         settle_revs: s.settle_revs,
         revs: s.revs,
         command: None,
+        backend: crate::compute::Backend::Cpu,
     }
     .validate()
     .map_err(|e| bad(e.0))?;
@@ -127,6 +128,7 @@ impl Study for RotorRun {
             settle_revs: p.settings.settle_revs,
             revs: p.settings.revs,
             command: p.command.as_ref(),
+            backend: ctx.backend,
         };
         let run = run_rotor(&p.model, &cond, &spec, &mut |_, _, _, _| {})?;
         let n = p.model.blades;

@@ -93,10 +93,10 @@ impl Study for RotorStability {
     fn validate(&self, case: &CaseInput) -> Result<(), InputError> {
         prepare(case).map(|_| ())
     }
-    fn run(&self, case: &CaseInput, out: &Path, _ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
+    fn run(&self, case: &CaseInput, out: &Path, ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
         let p = prepare(case)?;
         let t0 = std::time::Instant::now();
-        let (trimmed, state) = p.trim.trim_and_write(case, out)?;
+        let (trimmed, state) = p.trim.trim_and_write(case, out, ctx)?;
         let branches = fan_branches(&p.trim.model)?;
         let modes = rotor_stability(&trimmed.rotor, &branches, &p.opts, |_, _| {})?;
         let omega = p.trim.model.omega_rad_s;

@@ -80,20 +80,22 @@ impl TrimCase {
         })
     }
 
-    /// Trim the rotor and write what `hhc rotor trim` writes, with the case's rotor as
+    /// Trim the rotor (a free wake's sums on the run's `--backend`, a progress note per trim
+    /// revolution) and write what `hhc rotor trim` writes, with the case's rotor as
     /// `rotor.toml` (named by `trim.toml`, so that the folder restarts).
     pub(super) fn trim_and_write(
         &self,
         case: &CaseInput,
         out: &Path,
+        ctx: &Ctx,
     ) -> anyhow::Result<(Trimmed, TrimState)> {
-        let trimmed = trim_rotor(
-            &self.model,
-            &self.condition,
-            self.aopts,
-            self.topts,
-            &mut |_| {},
-        )?;
+        let aopts = AeroelasticOptions {
+            backend: ctx.backend,
+            ..self.aopts
+        };
+        let trimmed = trim_rotor(&self.model, &self.condition, aopts, self.topts, &mut |r| {
+            (ctx.note)(&r.describe())
+        })?;
         let model_file = write_model(case, out)?;
         let state = TrimState::of(model_file, &self.condition_spec, self.dpsi_deg, &trimmed);
         crate::report::rotor::write_trim_outputs(out, &trimmed, &state, self.model.blades)?;
@@ -136,10 +138,10 @@ impl Study for Trim {
     fn validate(&self, case: &CaseInput) -> Result<(), InputError> {
         prepare(case).map(|_| ())
     }
-    fn run(&self, case: &CaseInput, out: &Path, _ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
+    fn run(&self, case: &CaseInput, out: &Path, ctx: &Ctx) -> anyhow::Result<Vec<f64>> {
         let p = prepare(case)?;
         let t0 = std::time::Instant::now();
-        let (trimmed, state) = p.trim_and_write(case, out)?;
+        let (trimmed, state) = p.trim_and_write(case, out, ctx)?;
         let n = p.model.blades;
         let (y, u, c) = (trimmed.trim.y, state.servo_m, state.controls_deg);
         let rev = &trimmed.revolution;
