@@ -121,5 +121,47 @@ fn coupled_rotor(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, full_rotor, coupled_rotor);
+/// One coupled revolution on the free-vortex wake (the embedded rotor's wake settings: 4 deg
+/// wake steps, 8 trailers, a 4-revolution wake) against Peters-He, timed in the same run: the
+/// free wake's revolution after its wake has grown to length (5 revolutions from the start),
+/// then a Peters-He revolution from the same start (issue #26: at most 2x).
+fn coupled_rotor_free_wake(c: &mut Criterion) {
+    let cond = Condition::load("c8513").expect("condition");
+    let time_rev = |inflow: hhc::model::rotor::InflowModel, warm_revs: usize| {
+        let mut m = RotorModel::load("uh60a").expect("model");
+        m.aero.inflow = inflow;
+        let kin = RotorStructure::build(&m).expect("build").kinematics;
+        let theta0 = 15.54f64.to_radians();
+        let u0 = kin.servo_strokes([theta0, 0.0, 0.0]);
+        let u = kin.servo_strokes([theta0, 2.09f64.to_radians(), (-1.18f64).to_radians()]);
+        let mut r = AeroelasticRotor::new(&m, &flight_of(&m, &cond), u0, Default::default())
+            .expect("coupled rotor");
+        let n = r.steps_per_rev();
+        for k in 0..warm_revs * n {
+            let f = (k as f64 / n as f64 - 1.0).clamp(0.0, 1.0);
+            r.command_servos(std::array::from_fn(|i| u0[i] + f * (u[i] - u0[i])));
+            r.step().expect("start");
+        }
+        let t0 = std::time::Instant::now();
+        for _ in 0..n {
+            r.step().expect("step");
+        }
+        (t0.elapsed().as_secs_f64(), r)
+    };
+    let (t_fw, mut r) = time_rev(hhc::model::rotor::InflowModel::FreeWake, 5);
+    let (t_ph, _) = time_rev(hhc::model::rotor::InflowModel::PetersHe, 3);
+    eprintln!(
+        "coupled rotor at c8513, one revolution: free wake {t_fw:.3} s, Peters-He {t_ph:.3} s (ratio {:.2}), {} threads",
+        t_fw / t_ph,
+        rayon::current_num_threads()
+    );
+    let mut g = c.benchmark_group("rotor");
+    g.sample_size(10);
+    g.bench_function("uh60a_coupled_free_wake_step_c8513", |b| {
+        b.iter(|| r.step().expect("step"))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, full_rotor, coupled_rotor, coupled_rotor_free_wake);
 criterion_main!(benches);

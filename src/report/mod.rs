@@ -9,10 +9,12 @@
 //! table) and of `hhc aero rotor` (`loads.svg`); [`control`]: Hankel singular values
 //! (`hhc ctrl balred`'s `hsv.svg`, `hhc ctrl hsvd --plot`); [`mbd`]: the time histories of
 //! `hhc mbd run` (`history.svg`); [`wake`]: a free-wake run's `history.svg` and
-//! `tip_vortex_mean.svg`.
+//! `tip_vortex_mean.svg`; [`disk`]: rotor-disk maps over azimuth and radius (the airloads
+//! plot, `airloads_disk.svg`).
 
 pub mod aero;
 pub mod control;
+pub mod disk;
 pub mod mbd;
 pub mod rotor;
 pub mod svg;

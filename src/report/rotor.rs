@@ -94,14 +94,47 @@ pub fn harmonics_panel(rev: &Revolution, n_max: usize) -> Panel {
     }
 }
 
-/// Write `hub_loads.svg`, `blade_loads.svg` and `hub_harmonics.svg` of a revolution.
+/// The airloads disks of a revolution: blade 1's `M^2 c_n` over azimuth and radius, and its
+/// part above 10/rev (the blade-vortex interaction), in azimuth order. Empty without stations.
+pub fn airloads_disks(rev: &Revolution) -> Vec<super::disk::Disk> {
+    let (r, v, hp) = rev.airloads(crate::rotor::study::AIRLOADS_LOW_HARMONICS);
+    if r.is_empty() || v.is_empty() {
+        return Vec::new();
+    }
+    let mut order: Vec<usize> = (0..rev.steps.len()).collect();
+    order.sort_by(|&a, &b| rev.steps[a].psi_deg.total_cmp(&rev.steps[b].psi_deg));
+    let psi: Vec<f64> = order.iter().map(|&k| rev.steps[k].psi_deg).collect();
+    let disk = |title: &str, label: &str, m: &[Vec<f64>]| super::disk::Disk {
+        title: title.into(),
+        label: label.into(),
+        psi_deg: psi.clone(),
+        r_over_r: r.clone(),
+        v: order.iter().map(|&k| m[k].clone()).collect(),
+    };
+    vec![
+        disk("Blade airloads", "M^2 c_n", &v),
+        disk(
+            "Above 10/rev (blade-vortex interaction)",
+            "M^2 c_n, harmonics 11/rev and up",
+            &hp,
+        ),
+    ]
+}
+
+/// Write `hub_loads.svg`, `blade_loads.svg`, `hub_harmonics.svg` and `airloads_disk.svg` of a
+/// revolution.
 pub fn write_revolution_plots(dir: &Path, rev: &Revolution, n_max: usize) -> anyhow::Result<()> {
     super::svg::write(&hub_panels(rev), &dir.join("hub_loads.svg"))?;
     super::svg::write(&blade_panels(rev), &dir.join("blade_loads.svg"))?;
     super::svg::write(
         &[harmonics_panel(rev, n_max)],
         &dir.join("hub_harmonics.svg"),
-    )
+    )?;
+    let disks = airloads_disks(rev);
+    if disks.is_empty() {
+        return Ok(());
+    }
+    super::disk::write(&disks, &dir.join("airloads_disk.svg"))
 }
 
 /// Write `fan.svg`: the fan diagram's branches (per nominal rev) against the speed ratio, with

@@ -42,6 +42,8 @@ pub struct StepRecord {
     pub damper1: [f64; 2],
     /// Blade-1 `M^2 c_n` at [`CN_STATIONS`].
     pub m2cn: [f64; 3],
+    /// Blade-1 `(r/R, M^2 c_n)` at every aerodynamic station, root to tip (the airloads disk).
+    pub m2cn_span: Vec<[f64; 2]>,
     /// Blade-1 flap, lag and torsion moments (N m) at [`MOMENT_STATIONS`]:
     /// `[flap_0.3, lag_0.3, torsion_0.3, flap_0.5, lag_0.5, torsion_0.5]`.
     pub moments_nm: [f64; 6],
@@ -87,6 +89,38 @@ impl Revolution {
         let f: Vec<f64> = self.steps.iter().map(|s| s.hub[c]).collect();
         let psi0 = self.steps.first().map_or(0.0, |s| s.psi_deg.to_radians());
         revolution_harmonics(&f, psi0, n_max)
+    }
+
+    /// Blade 1's airloads over the revolution: the stations' r/R and, per step, `M^2 c_n` at
+    /// each and its part above the `n_low`/rev harmonic (the signal less its harmonics 0..=n_low
+    /// over the revolution: the blade-vortex interaction's impulsive part). Empty without
+    /// aerodynamic stations.
+    pub fn airloads(&self, n_low: usize) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let r: Vec<f64> = self
+            .steps
+            .first()
+            .map(|s| s.m2cn_span.iter().map(|p| p[0]).collect())
+            .unwrap_or_default();
+        let v: Vec<Vec<f64>> = self
+            .steps
+            .iter()
+            .map(|s| s.m2cn_span.iter().map(|p| p[1]).collect())
+            .collect();
+        let m = v.len();
+        let mut hp = v.clone();
+        if m >= 2 * n_low + 3 {
+            let psi0 = self.steps[0].psi_deg.to_radians();
+            for j in 0..r.len() {
+                let f: Vec<f64> = v.iter().map(|row| row[j]).collect();
+                for (n, a, b) in revolution_harmonics(&f, psi0, n_low) {
+                    for (k, row) in hp.iter_mut().enumerate() {
+                        let p = n as f64 * (psi0 + 2.0 * std::f64::consts::PI * k as f64 / m as f64);
+                        row[j] -= a * p.cos() + b * p.sin();
+                    }
+                }
+            }
+        }
+        (r, v, hp)
     }
 }
 
@@ -148,6 +182,7 @@ impl AeroelasticRotor {
             pitch_link_n: (0..blades).map(|k| r.pitch_link_force_n(k)).collect(),
             damper1: [df, ds],
             m2cn: CN_STATIONS.map(|x| crate::model::table_lerp(&cn, x)),
+            m2cn_span: cn.iter().map(|&(r, v)| [r, v]).collect(),
             moments_nm: moments,
             power_w: [-hub[5] * omega, self.aero_power_w, damper_power],
         }
@@ -195,5 +230,46 @@ impl TrimPlant for AeroelasticRotor {
         }
         let m = last.map(|r| r.mean_hub()).unwrap_or([0.0; 6]);
         Ok([m[2], m[3], m[4]])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The airloads' high-pass part is the signal less its harmonics 0..=n_low: a mean, a 4/rev
+    /// and a 20/rev component at two stations give back the 20/rev alone.
+    #[test]
+    fn airloads_high_pass_keeps_only_the_high_harmonics() {
+        let m = 180;
+        let steps: Vec<StepRecord> = (0..m)
+            .map(|k| {
+                let psi = 2.0 * std::f64::consts::PI * (k + 1) as f64 / m as f64;
+                let f = |r: f64| r * (0.1 + 0.05 * (4.0 * psi).cos()) + 0.01 * (20.0 * psi).sin();
+                StepRecord {
+                    t_s: 0.0,
+                    psi_deg: psi.to_degrees().rem_euclid(360.0),
+                    hub: [0.0; 6],
+                    servo_m: [0.0; 3],
+                    blade1_pitch_flap_lag_rad: [0.0; 3],
+                    pitch_link_n: Vec::new(),
+                    damper1: [0.0; 2],
+                    m2cn: [0.0; 3],
+                    m2cn_span: vec![[0.5, f(0.5)], [0.9, f(0.9)]],
+                    moments_nm: [0.0; 6],
+                    power_w: [0.0; 3],
+                }
+            })
+            .collect();
+        let rev = Revolution { steps };
+        let (r, v, hp) = rev.airloads(10);
+        assert_eq!(r, vec![0.5, 0.9]);
+        assert_eq!(v.len(), m);
+        for (k, row) in hp.iter().enumerate() {
+            let psi = 2.0 * std::f64::consts::PI * (k + 1) as f64 / m as f64;
+            for x in row {
+                assert!((x - 0.01 * (20.0 * psi).sin()).abs() < 1e-12, "{x}");
+            }
+        }
     }
 }

@@ -192,7 +192,25 @@ pub fn write_revolution(dir: &Path, rev: &Revolution, blades: usize) -> anyhow::
     })?;
     let header = blade_header();
     let rows: Vec<Vec<f64>> = rev.steps.iter().map(blade_row).collect();
-    csv(dir, "blade_loads.csv", &header, &rows)
+    csv(dir, "blade_loads.csv", &header, &rows)?;
+    write_airloads(dir, rev)
+}
+
+/// Harmonics kept out of the airloads' high-pass part (`airloads.csv`'s `m2cn_hp`): 0..=10/rev,
+/// the BVI practice of the HART II and UH-60A airloads comparisons.
+pub const AIRLOADS_LOW_HARMONICS: usize = 10;
+
+/// `airloads.csv` (`psi_deg,r_over_r,m2cn,m2cn_hp`, blade 1, every step and aerodynamic station;
+/// `m2cn_hp` the part above 10/rev) of the revolution `rev`.
+fn write_airloads(dir: &Path, rev: &Revolution) -> anyhow::Result<()> {
+    let (r, v, hp) = rev.airloads(AIRLOADS_LOW_HARMONICS);
+    let mut rows = Vec::with_capacity(v.len() * r.len());
+    for (k, s) in rev.steps.iter().enumerate() {
+        for (j, x) in r.iter().enumerate() {
+            rows.push(vec![s.psi_deg, *x, v[k][j], hp[k][j]]);
+        }
+    }
+    csv(dir, "airloads.csv", "psi_deg,r_over_r,m2cn,m2cn_hp", &rows)
 }
 
 fn blade_header() -> String {
