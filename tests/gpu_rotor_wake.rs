@@ -33,6 +33,7 @@ fn march(backend: Backend) -> RunHistory {
         revs: 1,
         command: None,
         backend,
+        wake_vtp: None,
     };
     run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap()
 }

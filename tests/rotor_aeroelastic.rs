@@ -111,6 +111,7 @@ fn run_from_cyclic_strokes_ramps_the_cyclic_on() {
         revs: 1,
         command: None,
         backend: hhc::compute::Backend::Auto,
+        wake_vtp: None,
     };
     let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
     assert_eq!(run.steps.steps.len(), 180);
@@ -258,6 +259,7 @@ fn c8513_run_with(
         revs,
         command: None,
         backend: hhc::compute::Backend::Auto,
+        wake_vtp: None,
     };
     let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
     (m, run)

@@ -231,6 +231,7 @@ fn c8513_thrust_by_revolution(inflow: InflowModel, revs: usize) -> Vec<f64> {
         revs,
         command: None,
         backend: hhc::compute::Backend::Auto,
+        wake_vtp: None,
     };
     let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
     let n = run.steps_per_rev;
@@ -475,6 +476,7 @@ fn c8513_coupled_wake_is_periodic() {
         revs: 8,
         command: None,
         backend: hhc::compute::Backend::Auto,
+        wake_vtp: None,
     };
     let run = run_rotor(&m, &c, &spec, &mut |_, _, _, _| {}).unwrap();
     let n = run.steps_per_rev;

@@ -50,6 +50,10 @@ pub struct RunArgs {
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
+    /// With the free wake: write the wake's geometry after every recorded revolution as
+    /// `--out/wake_rev_NNN.vtp` (ParaView).
+    #[arg(long)]
+    pub wake_vtp: bool,
     #[command(flatten)]
     pub backend: super::BackendArg,
 }
@@ -133,6 +137,7 @@ pub fn run_run(a: RunArgs) -> anyhow::Result<i32> {
         revs: a.revs,
         command: cmd.as_ref(),
         backend: a.backend.backend,
+        wake_vtp: a.wake_vtp.then_some(a.out.as_path()),
     };
     spec.validate()
         .map_err(|e| bad_input(format!("hhc rotor run: {}", e.0)))?;

@@ -34,7 +34,11 @@ const RADIUS: f64 = 140.0;
 
 /// The colour of `t` in [-1, 1] (diverging) as `#rrggbb`.
 fn colour(t: f64) -> String {
-    let t = if t.is_finite() { t.clamp(-1.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
     let (r, g, b) = if t >= 0.0 {
         (1.0, 1.0 - 0.85 * t, 1.0 - 0.9 * t)
     } else {
@@ -91,7 +95,9 @@ fn edges(x: &[f64], wrap: Option<f64>) -> Vec<(f64, f64)> {
 }
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// The SVG text of the disks side by side.
@@ -147,7 +153,12 @@ pub fn render(disks: &[Disk]) -> String {
             o,
             "<circle cx=\"{cx}\" cy=\"{cy}\" r=\"{RADIUS}\" fill=\"none\" stroke=\"#444\"/>"
         );
-        for (deg, dx, dy) in [(0, 0.0, 16.0), (90, 20.0, 4.0), (180, 0.0, -8.0), (270, -22.0, 4.0)] {
+        for (deg, dx, dy) in [
+            (0, 0.0, 16.0),
+            (90, 20.0, 4.0),
+            (180, 0.0, -8.0),
+            (270, -22.0, 4.0),
+        ] {
             let (x, y) = at(cx, cy, f64::from(deg).to_radians(), 1.0);
             let _ = writeln!(
                 o,

@@ -521,6 +521,23 @@ impl AeroelasticRotor {
         }
     }
 
+    /// The free wake driving the inflow (`None` with a finite-state inflow).
+    pub fn free_wake(&self) -> Option<&crate::aero::wake::FreeWake> {
+        match &self.inflow {
+            Inflow::Wake(w) => Some(w.wake()),
+            Inflow::Finite(..) => None,
+        }
+    }
+
+    /// The tip-vortex miss distance of every blade on the free wake, `[distance / tip chord,
+    /// r/R, wake age (deg), vortex's blade]` (`WakeInflow::tip_vortex_miss`); empty without it.
+    pub fn tip_vortex_miss(&self) -> Vec<[f64; 4]> {
+        match &self.inflow {
+            Inflow::Wake(w) => w.tip_vortex_miss(&self.rotor.system, &self.rotor.blades),
+            Inflow::Finite(..) => Vec::new(),
+        }
+    }
+
     /// The lifting-line nodes of the free wake on the present deformed blades (index `b *
     /// trailers + m`, m, frame H); `None` without the free wake.
     pub fn wake_lifting_line(&self) -> Option<Vec<[f64; 3]>> {

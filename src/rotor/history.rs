@@ -95,6 +95,9 @@ pub struct RunSpec<'a> {
     pub command: Option<&'a ServoTable>,
     /// Where a free wake's Biot-Savart sums run.
     pub backend: crate::compute::Backend,
+    /// With the free wake: write its geometry after every recorded revolution as
+    /// `wake_rev_NNN.vtp` (ParaView; `aero::wake::output::write_vtp`) into this folder.
+    pub wake_vtp: Option<&'a std::path::Path>,
 }
 
 impl RunSpec<'_> {
@@ -180,6 +183,11 @@ pub fn run_rotor(
         })?;
         progress("run", k + 1, spec.revs, Some(rev.mean_hub()[2]));
         steps.extend(rev.steps);
+        if let (Some(dir), Some(w)) = (spec.wake_vtp, r.free_wake()) {
+            let p = dir.join(format!("wake_rev_{:03}.vtp", k + 1));
+            crate::aero::wake::output::write_vtp(w, &p)
+                .map_err(|e| StudyError::Output(format!("{}: {e:#}", p.display())))?;
+        }
     }
     Ok(RunHistory {
         steps: Revolution { steps },

@@ -44,6 +44,10 @@ pub struct StepRecord {
     pub m2cn: [f64; 3],
     /// Blade-1 `(r/R, M^2 c_n)` at every aerodynamic station, root to tip (the airloads disk).
     pub m2cn_span: Vec<[f64; 2]>,
+    /// Per blade on the free wake: the tip-vortex miss distance `[distance / tip chord, r/R,
+    /// wake age (deg), vortex's blade (0-based)]` ([`AeroelasticRotor::tip_vortex_miss`]);
+    /// empty with a finite-state inflow.
+    pub tip_vortex_miss: Vec<[f64; 4]>,
     /// Blade-1 flap, lag and torsion moments (N m) at [`MOMENT_STATIONS`]:
     /// `[flap_0.3, lag_0.3, torsion_0.3, flap_0.5, lag_0.5, torsion_0.5]`.
     pub moments_nm: [f64; 6],
@@ -114,7 +118,8 @@ impl Revolution {
                 let f: Vec<f64> = v.iter().map(|row| row[j]).collect();
                 for (n, a, b) in revolution_harmonics(&f, psi0, n_low) {
                     for (k, row) in hp.iter_mut().enumerate() {
-                        let p = n as f64 * (psi0 + 2.0 * std::f64::consts::PI * k as f64 / m as f64);
+                        let p =
+                            n as f64 * (psi0 + 2.0 * std::f64::consts::PI * k as f64 / m as f64);
                         row[j] -= a * p.cos() + b * p.sin();
                     }
                 }
@@ -183,6 +188,7 @@ impl AeroelasticRotor {
             damper1: [df, ds],
             m2cn: CN_STATIONS.map(|x| crate::model::table_lerp(&cn, x)),
             m2cn_span: cn.iter().map(|&(r, v)| [r, v]).collect(),
+            tip_vortex_miss: self.tip_vortex_miss(),
             moments_nm: moments,
             power_w: [-hub[5] * omega, self.aero_power_w, damper_power],
         }
@@ -256,6 +262,7 @@ mod tests {
                     damper1: [0.0; 2],
                     m2cn: [0.0; 3],
                     m2cn_span: vec![[0.5, f(0.5)], [0.9, f(0.9)]],
+                    tip_vortex_miss: Vec::new(),
                     moments_nm: [0.0; 6],
                     power_w: [0.0; 3],
                 }

@@ -82,6 +82,9 @@ pub enum StudyError {
     /// The trim failed.
     #[error(transparent)]
     Trim(#[from] TrimError<AeroelasticError>),
+    /// An output written during the march failed.
+    #[error("cannot write {0}")]
+    Output(String),
 }
 
 /// Revolutions marched at the cold-start strokes before the autopilot starts (counted in the
@@ -210,7 +213,36 @@ fn write_airloads(dir: &Path, rev: &Revolution) -> anyhow::Result<()> {
             rows.push(vec![s.psi_deg, *x, v[k][j], hp[k][j]]);
         }
     }
-    csv(dir, "airloads.csv", "psi_deg,r_over_r,m2cn,m2cn_hp", &rows)
+    csv(dir, "airloads.csv", "psi_deg,r_over_r,m2cn,m2cn_hp", &rows)?;
+    write_miss_distance(dir, rev)
+}
+
+/// `miss_distance.csv` (`psi_deg,blade,miss_over_c,r_over_r,wake_age_deg,vortex_blade`, blades
+/// and vortices 1-based) of a revolution on the free wake: each blade's closest tip vortex at
+/// every step (blade 1's azimuth). Nothing without the free wake.
+fn write_miss_distance(dir: &Path, rev: &Revolution) -> anyhow::Result<()> {
+    if rev.steps.iter().all(|s| s.tip_vortex_miss.is_empty()) {
+        return Ok(());
+    }
+    let mut rows = Vec::new();
+    for s in &rev.steps {
+        for (b, m) in s.tip_vortex_miss.iter().enumerate() {
+            rows.push(vec![
+                s.psi_deg,
+                (b + 1) as f64,
+                m[0],
+                m[1],
+                m[2],
+                m[3] + 1.0,
+            ]);
+        }
+    }
+    csv(
+        dir,
+        "miss_distance.csv",
+        "psi_deg,blade,miss_over_c,r_over_r,wake_age_deg,vortex_blade",
+        &rows,
+    )
 }
 
 fn blade_header() -> String {

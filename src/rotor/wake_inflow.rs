@@ -277,6 +277,55 @@ impl WakeInflow {
         lifting_line(&self.node_r_m, &self.qc_offset_m, sys, blades)
     }
 
+    /// The wake.
+    pub(super) fn wake(&self) -> &FreeWake {
+        &self.wake
+    }
+
+    /// The tip-vortex miss distance of every blade: the closest approach of any blade's tip
+    /// vortex, at wake ages from the blade-view age on (the roll-up age: the ages the blades see
+    /// through the interaction core), to the blade's present lifting line, as `[distance / tip
+    /// chord, r/R of the closest lifting-line point, wake age (deg) of the closest vortex
+    /// segment, the vortex's blade (0-based)]`, one per blade; `NaN`s while no vortex is old
+    /// enough.
+    pub(super) fn tip_vortex_miss(&self, sys: &System, blades: &[BladeHandles]) -> Vec<[f64; 4]> {
+        let nodes = self.lifting_line(sys, blades);
+        let nt = self.node_r_m.len();
+        let nb = blades.len();
+        let dpsi = self.wake.dpsi();
+        let j0 = self.wake.bvi_age();
+        let tips: Vec<Vec<(f64, [f64; 3])>> = (0..nb).map(|b| self.wake.tip_vortex(b)).collect();
+        let chord = *self.wake.span().node_chord_m.last().unwrap_or(&1.0);
+        let r_tip = *self.node_r_m.last().unwrap_or(&1.0);
+        (0..nb)
+            .map(|b| {
+                let mut best = [f64::NAN; 4];
+                let mut dmin = f64::INFINITY;
+                let ll = &nodes[b * nt..(b + 1) * nt];
+                for (v, tip) in tips.iter().enumerate() {
+                    for j in j0..tip.len().saturating_sub(1) {
+                        let (p, q) = (tip[j].1, tip[j + 1].1);
+                        for k in 0..nt - 1 {
+                            let (d, s) = segment_distance(ll[k], ll[k + 1], p, q);
+                            if d < dmin {
+                                dmin = d;
+                                let r = self.node_r_m[k]
+                                    + s * (self.node_r_m[k + 1] - self.node_r_m[k]);
+                                best = [
+                                    d / chord,
+                                    r / r_tip,
+                                    (j as f64 + 0.5) * dpsi.to_degrees(),
+                                    v as f64,
+                                ];
+                            }
+                        }
+                    }
+                }
+                best
+            })
+            .collect()
+    }
+
     /// The held induced velocity (m/s, frame H) at station `i` of blade `b`.
     pub(super) fn induced(&self, b: usize, i: usize) -> Vector3<f64> {
         self.held[b][i]
@@ -424,6 +473,49 @@ impl WakeInflow {
     }
 }
 
+/// The shortest distance (m) between the segments `a0-a1` and `b0-b1`, and the parameter in
+/// [0, 1] of its point on `a0-a1` (closest points of two segments: the unconstrained minimum of
+/// the two lines clamped to the segments, Ericson, *Real-Time Collision Detection*, 5.1.9).
+fn segment_distance(a0: [f64; 3], a1: [f64; 3], b0: [f64; 3], b1: [f64; 3]) -> (f64, f64) {
+    let (p1, q1, p2, q2) = (
+        Vector3::from(a0),
+        Vector3::from(a1),
+        Vector3::from(b0),
+        Vector3::from(b1),
+    );
+    let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
+    let (a, e, f) = (d1.dot(&d1), d2.dot(&d2), d2.dot(&r));
+    let eps = 1e-300;
+    let (s, t) = if a <= eps && e <= eps {
+        (0.0, 0.0)
+    } else if a <= eps {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(&r);
+        if e <= eps {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(&d2);
+            let den = a * e - b * b;
+            let mut s = if den > eps {
+                ((b * f - c * e) / den).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let mut t = (b * s + f) / e;
+            if t < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            (s, t)
+        }
+    };
+    ((p1 + d1 * s - (p2 + d2 * t)).norm(), s)
+}
+
 /// The induced velocities of an evaluation, all finite, else the error naming the step.
 fn finite(v: Vec<[f64; 3]>, step: usize) -> Result<Vec<Vector3<f64>>, AeroError> {
     if let Some(bad) = v.iter().position(|vi| !vi.iter().all(|c| c.is_finite())) {
@@ -526,6 +618,24 @@ mod tests {
     /// The gradient of the Kutta-Joukowski circulation is that of a section whose lift has the
     /// thin-airfoil slope: central differences of `1/2 U c c_l(alpha)` with `c_l = a alpha` in
     /// each direction of the air velocity, on a pitched and coned section frame.
+    /// Closest points of two segments: crossing skew lines, parallel offset segments, and
+    /// segments whose closest points are end points.
+    #[test]
+    fn segment_distance_of_skew_parallel_and_end_cases() {
+        // skew: x axis against a line along y at z = 2 through x = 0.3
+        let (d, s) = segment_distance([0.0; 3], [1.0, 0.0, 0.0], [0.3, -1.0, 2.0], [0.3, 1.0, 2.0]);
+        assert!((d - 2.0).abs() < 1e-14 && (s - 0.3).abs() < 1e-14);
+        // parallel, offset by 0.5
+        let (d, _) = segment_distance([0.0; 3], [1.0, 0.0, 0.0], [0.2, 0.5, 0.0], [0.8, 0.5, 0.0]);
+        assert!((d - 0.5).abs() < 1e-14);
+        // beyond the end: from (1,0,0) to (2,1,0)
+        let (d, s) = segment_distance([0.0; 3], [1.0, 0.0, 0.0], [2.0, 1.0, 0.0], [2.0, 3.0, 0.0]);
+        assert!((d - 2f64.sqrt()).abs() < 1e-14 && s == 1.0);
+        // a degenerate segment (a point)
+        let (d, _) = segment_distance([0.0; 3], [0.0; 3], [0.0, 1.0, 1.0], [0.0, -1.0, 1.0]);
+        assert!((d - 1.0).abs() < 1e-14);
+    }
+
     #[test]
     fn circulation_gradient_matches_finite_differences() {
         let axes = *Rotation3::from_euler_angles(0.05, 0.12, 0.7).matrix();

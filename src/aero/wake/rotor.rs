@@ -447,7 +447,7 @@ impl FreeWake {
     /// The first wake age (steps) at which the blades see the wake through the blade-vortex
     /// interaction core: the roll-up age, at least one step (the lifting line's own near wake,
     /// younger, keeps its filament cores).
-    pub(super) fn bvi_age(&self) -> usize {
+    pub fn bvi_age(&self) -> usize {
         self.n_rollup.max(1)
     }
 

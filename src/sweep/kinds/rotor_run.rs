@@ -62,6 +62,7 @@ fn prepare(case: &CaseInput) -> Result<Prepared, InputError> {
         revs: s.revs,
         command: None,
         backend: crate::compute::Backend::Cpu,
+        wake_vtp: None,
     }
     .validate()
     .map_err(|e| bad(e.0))?;
@@ -129,6 +130,7 @@ impl Study for RotorRun {
             revs: p.settings.revs,
             command: p.command.as_ref(),
             backend: ctx.backend,
+            wake_vtp: None,
         };
         let run = run_rotor(&p.model, &cond, &spec, &mut |_, _, _, _| {})?;
         let n = p.model.blades;
