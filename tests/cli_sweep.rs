@@ -342,6 +342,58 @@ fn shards_merge_to_the_unsharded_summary() {
     assert_eq!(o.status.code(), Some(2));
 }
 
+/// A hand-edited or truncated `summary.csv` is bad input for `hhc plot` and `hhc merge` (exit 2,
+/// the file and line named), never a panic; `--out` naming a file is bad input too.
+#[test]
+fn edited_summaries_and_out_files_are_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = echo_sweep(dir.path(), 3, 0.0);
+    let out = dir.path().join("o");
+    let o = run(&["run", &s(&f), "--out", &s(&out)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let sp = out.join("summary.csv");
+    let good = std::fs::read_to_string(&sp).unwrap();
+    let mut lines: Vec<&str> = good.lines().collect();
+    // a column dropped from the header and every row; then a row cut short
+    let cut = |l: &str| {
+        l.rsplit_once(',')
+            .map_or(String::new(), |(a, _)| a.to_string())
+    };
+    let dropped: Vec<String> = lines.iter().map(|l| cut(l)).collect();
+    std::fs::write(&sp, dropped.join("\n") + "\n").unwrap();
+    for a in [
+        vec!["plot".to_string(), s(&out)],
+        vec![
+            "merge".into(),
+            s(&out),
+            "--out".into(),
+            s(&dir.path().join("m")),
+        ],
+    ] {
+        let o = hhc().args(&a).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{:?}: {}", a, text(&o));
+        assert!(text(&o).contains("summary.csv"), "{}", text(&o));
+        assert!(!text(&o).contains("panicked"), "{}", text(&o));
+    }
+    let short = cut(lines[2]);
+    lines[2] = &short;
+    std::fs::write(&sp, lines.join("\n") + "\n").unwrap();
+    let o = run(&["plot", &s(&out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("line 3"), "{}", text(&o));
+    std::fs::write(&sp, &good).unwrap();
+    // --out naming an existing file
+    let file = dir.path().join("file");
+    std::fs::write(&file, "x").unwrap();
+    for a in [
+        vec!["run".to_string(), s(&f), "--out".into(), s(&file)],
+        vec!["rotor".into(), "fan".into(), "--out".into(), s(&file)],
+    ] {
+        let o = hhc().args(&a).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{:?}: {}", a, text(&o));
+    }
+}
+
 /// The fan kind over the rigid blade on a flap-lag hinge: at every speed ratio r the modes are
 /// r * sqrt(3e / (2 (R - e))) (lag) and r * sqrt(1 + 3e / (2 (R - e))) (flap) per nominal rev,
 /// e/R = 0.1: 0.408248 r and 1.080123 r. Reached to 1e-9 (the multibody modal test reaches

@@ -184,8 +184,7 @@ fn rotor(a: RotorArgs) -> anyhow::Result<i32> {
     let run = hhc::aero::isolated::run(&model, &|n: &str| hhc::aero::c81::resolve_in(dir, n))
         .map_err(ctx)
         .context("running the rotor")?;
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", a.out.display()))?;
+    super::create_out_dir(&a.out)?;
     hhc::report::aero::write_rotor_run(&run, &a.out)?;
     let t = run.totals;
     eprintln!(

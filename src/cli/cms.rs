@@ -264,8 +264,7 @@ fn reduce_cmd(a: ReduceArgs) -> anyhow::Result<i32> {
         .modes_free(red.mass.nrows())
         .map_err(|e| e.into_anyhow())
         .context("modes of the reduced model")?;
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| bad_input(format!("{}: cannot create: {e}", a.out.display())))?;
+    super::create_out_dir(&a.out)?;
     let note = format!(
         "{:?} reduction: {} boundary DOFs then {} modal coordinates",
         a.method,
@@ -339,8 +338,7 @@ fn boxbeam(a: BoxbeamArgs) -> anyhow::Result<i32> {
     spec.nz = nz;
     spec.outer_dims = a.outer_dims;
     let bb = build(&spec).map_err(|e| e.into_anyhow())?;
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| bad_input(format!("{}: cannot create: {e}", a.out.display())))?;
+    super::create_out_dir(&a.out)?;
     let note =
         format!("hhc box beam {nx}x{ny}x{nz}, 6 DOFs per node (ux uy uz rx ry rz), SI units");
     for (name, mat) in [("K.mtx", &bb.k), ("M.mtx", &bb.m)] {

@@ -286,8 +286,7 @@ fn run_balred(a: BalredArgs) -> anyhow::Result<i32> {
         ControlError::Invalid(msg) => bad_input(msg),
         other => ctrl_err(other),
     })?;
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| anyhow::anyhow!("{}: cannot create folder: {e}", a.out.display()))?;
+    super::create_out_dir(&a.out)?;
     let note = format!(
         "hhc ctrl balred --order {} --method {:?}; a-priori bound ||G - Gr||_inf <= {:.6e}",
         a.order, a.method, red.bound
@@ -323,8 +322,7 @@ fn gen(a: GenArgs) -> anyhow::Result<i32> {
     if a.stable {
         sys = hhc::control::verify::bench_problem_stable(a.n, a.seed);
     }
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| anyhow::anyhow!("{}: cannot create folder: {e}", a.out.display()))?;
+    super::create_out_dir(&a.out)?;
     let note = format!(
         "hhc ctrl gen --n {} --seed {}{}",
         a.n,

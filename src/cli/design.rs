@@ -192,8 +192,7 @@ pub fn run(a: DesignArgs) -> anyhow::Result<i32> {
         plant: a.plant.display().to_string(),
         source,
     };
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", a.out.display()))?;
+    super::create_out_dir(&a.out)?;
     lqg::write_design(&a.out, &meta, &design)?;
     if let Some((ga, cands)) = &ga {
         hhc::hhc::ga::output::write_tuning(&a.out, &ga.history, cands)?;

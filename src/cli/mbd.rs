@@ -99,7 +99,7 @@ fn run_time(a: MbdArgs) -> anyhow::Result<i32> {
     int.initialize(&mut sys)
         .map_err(numeric)
         .context("initial accelerations")?;
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    super::create_out_dir(&a.out)?;
     let every = m.output.every.unwrap_or(1).max(1);
     let n_steps = (s.t_end / s.dt).round() as usize;
     let mut header = vec!["t_s".to_string()];
@@ -191,7 +191,7 @@ fn run_modes(a: MbdArgs) -> anyhow::Result<i32> {
         .rev_hz
         .or(spin_of(&m).map(|w| w.norm() / (2.0 * std::f64::consts::PI)));
     let modes = modes_of(&m, &mut sys, rev)?;
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    super::create_out_dir(&a.out)?;
     let path = a.out.join("modes.csv");
     hhc::structure::spin::write_modes_csv(&path, &modes)?;
     eprintln!("{} modes: {}", modes.len(), path.display());
@@ -232,7 +232,7 @@ fn run_fan(a: FanArgs) -> anyhow::Result<i32> {
         );
         steps.push(modes);
     }
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    super::create_out_dir(&a.out)?;
     let branches = hhc::structure::modal::track_branches(&steps);
     let path = a.out.join("fan.csv");
     write_atomic(&path, |w| {

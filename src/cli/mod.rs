@@ -37,6 +37,19 @@ pub struct BackendArg {
     pub backend: Backend,
 }
 
+/// Create the output folder `--out p` (and its parents): a path that exists and is not a folder
+/// is bad input (exit 2, the path named), as is one that cannot be created.
+pub fn create_out_dir(p: &std::path::Path) -> anyhow::Result<()> {
+    if p.exists() && !p.is_dir() {
+        return Err(hhc::error::bad_input(format!(
+            "--out {}: exists and is not a folder",
+            p.display()
+        )));
+    }
+    std::fs::create_dir_all(p)
+        .map_err(|e| hhc::error::bad_input(format!("--out {}: cannot create: {e}", p.display())))
+}
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Print the version, the compute adapter chosen and the CPU thread count.

@@ -129,7 +129,7 @@ fn run_fan(a: FanArgs) -> anyhow::Result<i32> {
     })
     .map_err(rotor_err)
     .context("rotor fan")?;
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    super::create_out_dir(&a.out)?;
     let path = a.out.join("fan.csv");
     fan.write_csv(&path, m.omega_rad_s)?;
     let plot = a.out.join("fan.svg");

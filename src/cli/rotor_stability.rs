@@ -2,7 +2,6 @@
 //! periodic solution (`hhc::rotor::floquet`; `stability.csv`, `stability.svg`; docs/rotor.md).
 
 use super::rotor::{check_dpsi, load_model, TrimmedRotorArgs};
-use anyhow::Context;
 use hhc::error::bad_input;
 use hhc::model::condition::Condition;
 use hhc::rotor::aeroelastic::{AeroelasticOptions, AeroelasticRotor};
@@ -86,7 +85,7 @@ pub fn run_stability(a: StabilityArgs) -> anyhow::Result<i32> {
             a.out.display()
         )));
     }
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    super::create_out_dir(&a.out)?;
     let aopts = AeroelasticOptions {
         dpsi_deg: dpsi,
         backend: a.rotor.backend.backend,

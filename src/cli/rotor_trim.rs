@@ -2,7 +2,6 @@
 //! and time histories from a trimmed state with commanded servo strokes (`docs/rotor.md`).
 
 use super::rotor::check_dpsi;
-use anyhow::Context;
 use hhc::error::bad_input;
 use hhc::model::condition::Condition;
 use hhc::rotor::aeroelastic::AeroelasticOptions;
@@ -59,13 +58,7 @@ pub struct RunArgs {
 }
 
 fn out_dir(p: &Path) -> anyhow::Result<()> {
-    if p.exists() && !p.is_dir() {
-        return Err(bad_input(format!(
-            "--out {}: exists and is not a directory",
-            p.display()
-        )));
-    }
-    std::fs::create_dir_all(p).with_context(|| format!("cannot create --out {}", p.display()))
+    super::create_out_dir(p)
 }
 
 pub fn run_trim(a: TrimArgs) -> anyhow::Result<i32> {

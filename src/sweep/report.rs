@@ -43,6 +43,15 @@ pub fn write(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>, InputError>
     let m = Manifest::read(dir)?;
     let sp = dir.join(summary::SUMMARY);
     let (header, rows) = summary::read(&sp)?;
+    // a hand-edited or foreign summary: every column the manifest names, in its order
+    if header != m.header() {
+        return Err(InputError(format!(
+            "{}: line 1: the header ({}) is not the sweep's ({}, from manifest.toml)",
+            sp.display(),
+            header.join(","),
+            m.header().join(",")
+        )));
+    }
     let col = |name: &str| header.iter().position(|h| h == name);
     let ok: Vec<&Vec<String>> = rows.iter().filter(|r| r[1] == status::OK).collect();
     let numeric = |c: usize| -> Vec<f64> {
