@@ -153,6 +153,26 @@ fn malformed_tables_name_file_line_and_field() {
     l[0] = &h;
     let e = c81::parse(&l.join("\n"), "t.c81").unwrap_err().to_string();
     assert!(e.contains("line 1") && e.contains("NML"), "{e}");
+    // 3b. Lines before the header (OpenCOPTER's HART II table starts with five: "1 0 0", "0",
+    // "0", a comment, a blank) are skipped; the table reads as without them. A file whose
+    // first PREAMBLE_LINES + 1 lines hold no header says so and why its first line is none.
+    let with_preamble = format!("1 0 0\n0\n0\nTAKEN FROM A TEST\n\n{good}");
+    let a = c81::parse(&with_preamble, "p.c81").unwrap();
+    let b = c81::parse(&good, "t.c81").unwrap();
+    assert_eq!(
+        (a.name.clone(), a.cl.values.clone()),
+        (b.name.clone(), b.cl.values.clone())
+    );
+    assert_eq!(
+        (a.cd.values.clone(), a.cm.values.clone()),
+        (b.cd.values, b.cm.values)
+    );
+    let junk = "not a header\n".repeat(c81::PREAMBLE_LINES + 1) + &good;
+    let e = c81::parse(&junk, "j.c81").unwrap_err().to_string();
+    assert!(
+        e.contains("j.c81") && e.contains("no C81 header") && e.contains("line 1"),
+        "{e}"
+    );
     // 4. Decreasing angle of attack.
     let mut l: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
     // Line 6 is the second lift row (each row takes two lines with 10 Mach numbers).

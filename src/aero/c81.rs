@@ -131,24 +131,19 @@ fn read_block(ls: &mut Lines, nm: usize, na: usize, name: &str) -> Result<Table2
     })
 }
 
-/// Parse C81 text; `label` names the source in messages.
-pub fn parse(text: &str, label: &str) -> Result<AirfoilTable, AeroError> {
-    let mut ls = Lines {
-        label,
-        lines: text.lines().collect(),
-        pos: 0,
-    };
-    let (k, head) = ls.next("the header (A30,6I2)")?;
+/// Lines that may come before the header line (OpenCOPTER's HART II table has five).
+pub const PREAMBLE_LINES: usize = 20;
+
+/// The title and the six counts of a header line, or why it is not one.
+fn header(head: &str) -> Result<(String, [usize; 6]), String> {
     if !head.is_ascii() {
-        return Err(AeroError::Input(format!(
-            "{label}: line {k}: non-ASCII header"
-        )));
+        return Err("non-ASCII header".into());
     }
     if head.len() < 42 {
-        return Err(AeroError::Input(format!(
-            "{label}: line {k}: header must be 30 title columns then six 2-column counts (A30,6I2); it has {} columns",
+        return Err(format!(
+            "header must be 30 title columns then six 2-column counts (A30,6I2); it has {} columns",
             head.len()
-        )));
+        ));
     }
     let title = head[..30].trim().to_string();
     let names = ["NML", "NAL", "NMD", "NAD", "NMM", "NAM"];
@@ -156,20 +151,46 @@ pub fn parse(text: &str, label: &str) -> Result<AirfoilTable, AeroError> {
     for (i, nm) in names.iter().enumerate() {
         let s = head[30 + 2 * i..32 + 2 * i].trim();
         n[i] = s.parse().map_err(|_| {
-            AeroError::Input(format!(
-                "{label}: line {k}, columns {}-{} ({nm}): '{s}' is not a count",
+            format!(
+                "columns {}-{} ({nm}): '{s}' is not a count",
                 31 + 2 * i,
                 32 + 2 * i
-            ))
+            )
         })?;
         let limit = if i % 2 == 0 { 1 } else { 2 };
         if n[i] < limit {
-            return Err(AeroError::Input(format!(
-                "{label}: line {k} ({nm}): {} must be at least {limit}",
-                n[i]
-            )));
+            return Err(format!("{nm}: {} must be at least {limit}", n[i]));
         }
     }
+    Ok((title, n))
+}
+
+/// Parse C81 text; `label` names the source in messages.
+pub fn parse(text: &str, label: &str) -> Result<AirfoilTable, AeroError> {
+    let mut ls = Lines {
+        label,
+        lines: text.lines().collect(),
+        pos: 0,
+    };
+    // The header is the first line that reads as one: some files (OpenCOPTER's, C81 tables
+    // written by other tools) carry a few lines of their own before it.
+    let mut first_err = None;
+    let (title, n) = loop {
+        if ls.pos >= ls.lines.len().min(PREAMBLE_LINES + 1) {
+            let why: String = first_err.unwrap_or_else(|| "the file is empty".into());
+            return Err(AeroError::Input(format!(
+                "{label}: no C81 header (A30,6I2: 30 title columns, then six 2-column counts NML NAL NMD NAD NMM NAM) in the first {} lines; line 1: {why}",
+                PREAMBLE_LINES + 1
+            )));
+        }
+        let (_, head) = ls.next("the header (A30,6I2)")?;
+        match header(head) {
+            Ok(h) => break h,
+            Err(e) => {
+                first_err.get_or_insert(e);
+            }
+        }
+    };
     let cl = read_block(&mut ls, n[0], n[1], "lift")?;
     let cd = read_block(&mut ls, n[2], n[3], "drag")?;
     let cm = read_block(&mut ls, n[4], n[5], "moment")?;
