@@ -324,6 +324,14 @@ fn shards_merge_to_the_unsharded_summary() {
         std::fs::read(full.join("summary.csv")).unwrap(),
         std::fs::read(merged.join("summary.csv")).unwrap()
     );
+    // the merged report does not point at case folders the merged folder lacks
+    let md = std::fs::read_to_string(merged.join("report.md")).unwrap();
+    assert!(
+        md.contains("each shard's") && !merged.join("cases").exists(),
+        "{md}"
+    );
+    let md = std::fs::read_to_string(full.join("report.md")).unwrap();
+    assert!(md.contains("each case's files in `cases/NNNN/`"), "{md}");
     let o = run(&[
         "merge",
         &shard_dirs[0],

@@ -52,12 +52,14 @@ pub fn stall_loop_panels(
                 points: last.iter().map(|p| (p.alpha_deg, f(&p.c))).collect(),
                 dashed: false,
                 markers: false,
+                reference: false,
             },
             Series {
                 label: "static table".into(),
                 points: stat.iter().map(|(a, c)| (*a, f(c))).collect(),
                 dashed: true,
                 markers: false,
+                reference: false,
             },
         ],
     };
@@ -101,6 +103,7 @@ fn spanwise(records: &[(f64, f64, f64)]) -> Vec<Series> {
                 points,
                 dashed: false,
                 markers: false,
+                reference: false,
             })
         })
         .collect()
@@ -124,6 +127,7 @@ pub fn rotor_panels(run: &RotorRun) -> Vec<Panel> {
                 points: run.history.iter().map(|h| (h.0 as f64, h.1)).collect(),
                 dashed: false,
                 markers: false,
+                reference: false,
             }],
         },
         Panel {

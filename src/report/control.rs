@@ -20,6 +20,7 @@ pub fn hsv_panel(hsv: &[f64], order: Option<usize>) -> Panel {
         points: points.clone(),
         dashed: false,
         markers: false,
+        reference: false,
     }];
     if let Some(r) = order {
         let (lo, hi) = points
@@ -34,6 +35,7 @@ pub fn hsv_panel(hsv: &[f64], order: Option<usize>) -> Panel {
                 points: vec![(x, lo), (x, hi)],
                 dashed: true,
                 markers: false,
+                reference: false,
             });
         }
     }

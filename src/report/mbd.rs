@@ -54,6 +54,7 @@ pub fn fan_panel(lines: &[(String, Vec<(f64, f64)>)]) -> Panel {
             points: points.clone(),
             dashed: false,
             markers: false,
+            reference: false,
         })
         .collect();
     if x_max > 0.0 {
@@ -64,6 +65,7 @@ pub fn fan_panel(lines: &[(String, Vec<(f64, f64)>)]) -> Panel {
                 points: vec![(x_min, n as f64 * x_min), (x_max, n as f64 * x_max)],
                 dashed: true,
                 markers: false,
+                reference: true,
             });
         }
     }
@@ -106,6 +108,7 @@ pub fn history_panels(
                 points: col(first + k),
                 dashed: false,
                 markers: false,
+                reference: false,
             })
             .collect(),
     };
@@ -161,6 +164,7 @@ pub fn history_panels(
                     points: col(s0 + k),
                     dashed: false,
                     markers: false,
+                    reference: false,
                 })
                 .collect(),
         });

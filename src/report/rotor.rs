@@ -17,6 +17,7 @@ fn series(
         points: pts,
         dashed: false,
         markers: false,
+        reference: false,
     }
 }
 
@@ -89,6 +90,7 @@ pub fn harmonics_panel(rev: &Revolution, n_max: usize) -> Panel {
                     .collect(),
                 dashed: false,
                 markers: false,
+                reference: false,
             })
             .collect(),
     }
@@ -156,6 +158,7 @@ pub fn write_fan_plot(
             points: pts.iter().map(|p| (p.x, p.frequency_hz / rev_hz)).collect(),
             dashed: false,
             markers: true,
+            reference: false,
         });
     }
     super::svg::write(&[panel], path)
@@ -252,6 +255,7 @@ pub fn write_stability_plot(
                 points: pts,
                 dashed: false,
                 markers: true,
+                reference: false,
             });
         }
     }

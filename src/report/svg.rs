@@ -22,8 +22,10 @@ pub const MARGIN_T: f64 = 36.0;
 /// Bottom margin (px).
 pub const MARGIN_B: f64 = 50.0;
 
-const COLORS: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+/// Line colours, in order; twelve distinct ones (the first six as before), then repeated.
+const COLORS: [&str; 12] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
+    "#7f7f7f", "#bcbd22", "#393b79", "#637939",
 ];
 
 /// One line of a panel.
@@ -37,6 +39,9 @@ pub struct Series {
     pub dashed: bool,
     /// Points as open circles without a line (e.g. published data).
     pub markers: bool,
+    /// A reference line (e.g. an n/rev ray of a fan plot): thin, grey and dashed, labelled at its
+    /// last point instead of in the legend, so that it does not compete with the data.
+    pub reference: bool,
 }
 
 /// One panel: axes, labels and its series.
@@ -162,7 +167,40 @@ pub fn render(panels: &[Panel]) -> String {
             "<text x=\"20\" y=\"{ymid:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 20 {ymid:.1})\">{}</text>\n",
             esc(&p.y_label)
         );
-        for (si, s) in p.series.iter().enumerate() {
+        // legend slots and colours count the data series only; a series labelled "" or "-" is
+        // drawn without a legend entry
+        let (mut slot, mut leg) = (0usize, 0usize);
+        for s in p.series.iter() {
+            if s.reference {
+                let pts: Vec<String> = s
+                    .points
+                    .iter()
+                    .filter(|q| q.0.is_finite() && q.1.is_finite())
+                    .map(|q| format!("{:.2},{:.2}", px(q.0), py(q.1)))
+                    .collect();
+                if let Some(q) = s
+                    .points
+                    .iter()
+                    .rev()
+                    .find(|q| q.0.is_finite() && q.1.is_finite())
+                {
+                    o += &format!(
+                        "<polyline fill=\"none\" stroke=\"#aaa\" stroke-width=\"0.8\" stroke-dasharray=\"3 3\" points=\"{}\"/>\n",
+                        pts.join(" ")
+                    );
+                    let (x, y) = (px(q.0).min(right - 2.0), py(q.1).max(top + 10.0));
+                    o += &format!(
+                        "<text x=\"{x:.1}\" y=\"{y:.1}\" text-anchor=\"end\" font-size=\"10\" fill=\"#888\">{}</text>\n",
+                        esc(&s.label)
+                    );
+                }
+                continue;
+            }
+            let si = slot;
+            slot += 1;
+            let in_legend = !(s.label.is_empty() || s.label == "-");
+            let ly = top + 16.0 + 16.0 * leg as f64;
+            leg += usize::from(in_legend);
             let color = COLORS[si % COLORS.len()];
             let dash = if s.dashed {
                 " stroke-dasharray=\"6 4\""
@@ -181,7 +219,9 @@ pub fn render(panels: &[Panel]) -> String {
                         py(q.1)
                     );
                 }
-                let ly = top + 16.0 + 16.0 * si as f64;
+                if !in_legend {
+                    continue;
+                }
                 o += &format!(
                     "<circle cx=\"{:.1}\" cy=\"{ly:.1}\" r=\"3.5\" fill=\"none\" stroke=\"{color}\" stroke-width=\"1.5\"/>\n<text x=\"{:.1}\" y=\"{:.1}\">{}</text>\n",
                     right - 175.0,
@@ -206,7 +246,9 @@ pub fn render(panels: &[Panel]) -> String {
                     pts.join(" ")
                 );
             }
-            let ly = top + 16.0 + 16.0 * si as f64;
+            if !in_legend {
+                continue;
+            }
             o += &format!(
                 "<line x1=\"{:.1}\" y1=\"{ly:.1}\" x2=\"{:.1}\" y2=\"{ly:.1}\" stroke=\"{color}\" stroke-width=\"1.5\"{dash}/>\n<text x=\"{:.1}\" y=\"{:.1}\">{}</text>\n",
                 right - 190.0,
@@ -260,6 +302,42 @@ mod tests {
         assert!(a < 3.0 && b > 3.0);
     }
 
+    /// Reference lines are grey, dashed and labelled at their end, out of the legend; a series
+    /// labelled "-" has no legend entry; twelve data series get twelve colours.
+    #[test]
+    fn reference_lines_and_unnamed_series_stay_out_of_the_legend() {
+        let line = |label: &str, k: f64, reference: bool| Series {
+            label: label.into(),
+            points: vec![(0.0, 0.0), (1.0, k)],
+            dashed: reference,
+            markers: false,
+            reference,
+        };
+        let mut series: Vec<Series> = (0..12)
+            .map(|k| line(&format!("mode{k}"), k as f64, false))
+            .collect();
+        series.push(line("-", 0.5, false));
+        series.push(line("3/rev", 3.0, true));
+        let svg = render(&[Panel {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            series,
+        }]);
+        let colours: std::collections::BTreeSet<&str> = COLORS.iter().copied().collect();
+        assert_eq!(colours.len(), 12);
+        for c in COLORS {
+            assert!(svg.contains(&format!("stroke=\"{c}\"")), "{c}");
+        }
+        // 12 named data series in the legend (one legend line each), none for "-" or 3/rev
+        assert_eq!(
+            svg.matches("<line x1=").count() - svg.matches("stroke=\"#ddd\"").count(),
+            12
+        );
+        assert!(svg.contains("fill=\"#888\">3/rev</text>") && !svg.contains(">-</text>"));
+        assert!(svg.contains("stroke=\"#aaa\""));
+    }
+
     /// The end points of a series land on the corners of the plot area when they span the
     /// nice range; labels are escaped; a NaN breaks the line into two polylines.
     #[test]
@@ -274,12 +352,14 @@ mod tests {
                     points: vec![(0.0, 0.0), (50.0, f64::NAN), (100.0, 1.0)],
                     dashed: false,
                     markers: false,
+                    reference: false,
                 },
                 Series {
                     label: "Landgrebe".into(),
                     points: vec![(0.0, 0.0), (100.0, 1.0)],
                     dashed: true,
                     markers: false,
+                    reference: false,
                 },
             ],
         };

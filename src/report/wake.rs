@@ -30,6 +30,7 @@ pub fn tip_vortex_panels(c: &TipMeanCurve) -> Vec<Panel> {
             points: along(&c.mean, q),
             dashed: false,
             markers: false,
+            reference: false,
         }];
         if let Some(refs) = &c.landgrebe {
             series.push(Series {
@@ -37,6 +38,7 @@ pub fn tip_vortex_panels(c: &TipMeanCurve) -> Vec<Panel> {
                 points: along(refs, q),
                 dashed: true,
                 markers: false,
+                reference: false,
             });
         }
         out.push(Panel {
@@ -60,6 +62,7 @@ pub fn history_panel(ct_history: &[(f64, f64)]) -> Panel {
             points: ct_history.to_vec(),
             dashed: false,
             markers: false,
+            reference: false,
         }],
     }
 }

@@ -144,6 +144,7 @@ pub fn write(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>, InputError>
                 points: pts,
                 dashed: false,
                 markers: false,
+                reference: false,
             }
         };
         let series = if groups.is_empty() {
@@ -182,8 +183,14 @@ fn write_markdown(
     let count = |s: &str| rows.iter().filter(|r| r[1] == s).count();
     let mut t = String::new();
     t.push_str(&format!("# Sweep {}\n\n", m.sweep));
+    // a merged folder has no case folders: they stay in the shards' folders
+    let where_cases = if dir.join("cases").is_dir() {
+        "each case's files in `cases/NNNN/`"
+    } else {
+        "the case folders are in the output folders of the runs (`cases/NNNN/` of each shard's)"
+    };
     t.push_str(&format!(
-        "{} cases ({}; shard {}/{}): {} ok, {} failed, {} pending. Sweep hash {}. Data: [`summary.csv`](summary.csv); each case's files in `cases/NNNN/`.\n\n",
+        "{} cases ({}; shard {}/{}): {} ok, {} failed, {} pending. Sweep hash {}. Data: [`summary.csv`](summary.csv); {where_cases}.\n\n",
         rows.len(),
         m.combine,
         m.shard[0],

@@ -35,6 +35,7 @@ pub fn write_tuning(
             .collect(),
         dashed,
         markers: false,
+        reference: false,
     };
     let panel = Panel {
         title: "GA convergence (LQG weights)".into(),

@@ -230,6 +230,7 @@ pub fn write_identification(
                         .collect(),
                     dashed,
                     markers: false,
+                    reference: false,
                 };
                 Panel {
                     title: format!("step in {name}: {}", OUTPUT_NAMES[i]),

@@ -151,6 +151,7 @@ pub fn write_held_out(dir: &Path, design: &HeldOut, held: &[HeldOut]) -> anyhow:
                             .collect(),
                         dashed: false,
                         markers: false,
+                        reference: false,
                     })
                     .collect(),
             })

@@ -297,6 +297,7 @@ fn write_plots(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
                         .collect(),
                     dashed: false,
                     markers: false,
+                    reference: false,
                 })
                 .collect(),
         })
@@ -321,12 +322,14 @@ fn write_plots(dir: &Path, runs: &[ControlRun]) -> anyhow::Result<()> {
                             points: pts(&r.baseline_rev),
                             dashed: true,
                             markers: false,
+                            reference: false,
                         },
                         Series {
                             label: "controlled".into(),
                             points: pts(&r.last_rev),
                             dashed: false,
                             markers: false,
+                            reference: false,
                         },
                     ],
                 }
