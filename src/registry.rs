@@ -14,5 +14,6 @@ pub fn verify_cases() -> Vec<Case> {
     v.extend(crate::aero::wake::verify::cases());
     v.extend(crate::structure::verify::cases());
     v.extend(crate::rotor::verify::cases());
+    v.extend(crate::hhc::verify::cases());
     v
 }

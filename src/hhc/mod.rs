@@ -22,6 +22,7 @@ pub mod lqg;
 pub mod nonlinear;
 pub mod plant;
 pub mod tmatrix;
+pub mod verify;
 
 /// Names of the six HHC inputs, docs/architecture.md order (rad).
 pub const INPUT_NAMES: [&str; 6] = [

@@ -2,71 +2,28 @@
 //! and the three controllers reach the static optimum of the cost that the design predicts.
 
 use super::*;
-use crate::hhc::conversion::SwashplateKinematics;
 use crate::hhc::identify::era::EraOptions;
 use crate::hhc::identify::Method;
 use crate::hhc::lqg::{design, kalman, NoiseOptions};
 use crate::hhc::nonlinear::experiment::{run_experiment, ExperimentOptions};
 use crate::hhc::nonlinear::testplant::QuasiStaticRotor;
 use crate::hhc::nonlinear::Sampling;
-use crate::hhc::plant::{Plant, PlantMeta};
-use nalgebra::Matrix6;
 use std::f64::consts::PI;
 
-const OMEGA: f64 = 27.0;
-pub(super) const TRIM: [f64; 3] = [0.10, 0.11, 0.12];
+const OMEGA: f64 = crate::hhc::nonlinear::testplant::EXAMPLE_OMEGA_RAD_S;
+pub(super) const TRIM: [f64; 3] = crate::hhc::nonlinear::testplant::EXAMPLE_TRIM_M;
 
 pub(super) fn conv() -> HhcConversion {
-    HhcConversion::new(SwashplateKinematics {
-        k_cz_m_per_rad: 0.3444,
-        radius_m: 0.21,
-        phi_pl_rad: 31.2_f64.to_radians(),
-    })
-    .unwrap()
+    crate::hhc::nonlinear::testplant::example_conversion()
 }
 
-/// A coupled, well-conditioned gain with rotor-like magnitudes: about 1e5 N/rad on fz and
-/// 3e4 N m/rad on the moments.
+/// The example rotor of [`crate::hhc::nonlinear::testplant::example_rotor`].
 pub(super) fn rotor() -> QuasiStaticRotor {
-    let scale = [1.0e5, 1.0e5, 3.0e4, 3.0e4, 3.0e4, 3.0e4];
-    let g = Matrix6::from_fn(|i, j| {
-        let c = if i == j {
-            1.0
-        } else {
-            0.3 * ((1 + i + 2 * j) as f64).sin()
-        };
-        scale[i] * c
-    });
-    QuasiStaticRotor::new(
-        g,
-        [1500.0, -900.0, 400.0, 700.0, -300.0, 500.0],
-        [100.0, -50.0, 8.0e4, 200.0, -300.0, -2.0e4],
-        conv(),
-        TRIM,
-        4,
-        OMEGA,
-        24,
-    )
+    crate::hhc::nonlinear::testplant::example_rotor()
 }
 
 pub(super) fn problem(r: &QuasiStaticRotor) -> LqgProblem {
-    let t_rev = 2.0 * PI / OMEGA;
-    let sys = r.exact_plant();
-    let plant = Plant {
-        meta: PlantMeta {
-            dt_s: t_rev,
-            omega_rad_s: OMEGA,
-            blades: 4,
-            baseline_y: r.y0,
-            y_max: r.y0.map(|v| 2.0 * v.abs()),
-            u_max_rad: [0.5_f64.to_radians(); 6],
-            source: "quasi-static test rotor".into(),
-        },
-        full: sys.clone(),
-        reduced: sys,
-        quasi_static: None,
-    };
-    LqgProblem::from_plant(&plant, t_rev).unwrap()
+    crate::hhc::nonlinear::testplant::example_problem(r)
 }
 
 /// The design problem of the test rotor and its LQG design with [`weights`].

@@ -162,3 +162,65 @@ impl HhcRotor for QuasiStaticRotor {
         Ok(hub)
     }
 }
+
+/// Rotor speed of [`example_rotor`] (rad/s).
+pub const EXAMPLE_OMEGA_RAD_S: f64 = 27.0;
+/// Trimmed servo strokes of [`example_rotor`] (m).
+pub const EXAMPLE_TRIM_M: [f64; 3] = [0.10, 0.11, 0.12];
+
+/// The swashplate conversion of [`example_rotor`] (the UH-60A's servo geometry).
+pub fn example_conversion() -> HhcConversion {
+    HhcConversion::new(crate::hhc::conversion::SwashplateKinematics {
+        k_cz_m_per_rad: 0.3444,
+        radius_m: 0.21,
+        phi_pl_rad: 31.2_f64.to_radians(),
+    })
+    .expect("the example swashplate is valid")
+}
+
+/// An example quasi-static rotor with a coupled, well-conditioned gain of rotor-like magnitudes
+/// (about 1e5 N/rad on fz and 3e4 N m/rad on the moments), 4 blades, 24 samples a revolution:
+/// the stand-in of the HHC loop's tests and of `hhc verify`'s `hhc_quasi_static_optimum`.
+pub fn example_rotor() -> QuasiStaticRotor {
+    let scale = [1.0e5, 1.0e5, 3.0e4, 3.0e4, 3.0e4, 3.0e4];
+    let g = Matrix6::from_fn(|i, j| {
+        let c = if i == j {
+            1.0
+        } else {
+            0.3 * ((1 + i + 2 * j) as f64).sin()
+        };
+        scale[i] * c
+    });
+    QuasiStaticRotor::new(
+        g,
+        [1500.0, -900.0, 400.0, 700.0, -300.0, 500.0],
+        [100.0, -50.0, 8.0e4, 200.0, -300.0, -2.0e4],
+        example_conversion(),
+        EXAMPLE_TRIM_M,
+        4,
+        EXAMPLE_OMEGA_RAD_S,
+        24,
+    )
+}
+
+/// The LQG design problem of `r` on its exact plant, sampled once a revolution.
+pub fn example_problem(r: &QuasiStaticRotor) -> crate::hhc::lqg::LqgProblem {
+    use crate::hhc::plant::{Plant, PlantMeta};
+    let t_rev = 2.0 * PI / EXAMPLE_OMEGA_RAD_S;
+    let sys = r.exact_plant();
+    let plant = Plant {
+        meta: PlantMeta {
+            dt_s: t_rev,
+            omega_rad_s: EXAMPLE_OMEGA_RAD_S,
+            blades: 4,
+            baseline_y: r.y0,
+            y_max: r.y0.map(|v| 2.0 * v.abs()),
+            u_max_rad: [0.5_f64.to_radians(); 6],
+            source: "quasi-static test rotor".into(),
+        },
+        full: sys.clone(),
+        reduced: sys,
+        quasi_static: None,
+    };
+    crate::hhc::lqg::LqgProblem::from_plant(&plant, t_rev).expect("the example plant is valid")
+}
