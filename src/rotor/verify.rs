@@ -23,6 +23,17 @@
 //! `theta` 0-0.4 rad at `R = 0` (unstable), `R = 1` (stable: the structural coupling) and
 //! `R = 0` with 1 % lag damping (stable: the instability is weak).
 //!
+//! # Trim and energy of the coupled rotor (`uh60a_trim_c8513`, slow)
+//! The embedded UH-60A trimmed on its servos at c8513 (2 deg steps, Peters-He, ONERA-EDLIN): the
+//! revolution after the trim, which the autopilot did not see, against the trim targets (thrust
+//! within 1 %, hub moments within 1 % of T* R: the autopilot's own bounds are 0.5 % and 1 %), and
+//! its energy balance: with the strokes held, kinetic and strain energy return to their start
+//! over a periodic revolution, so the shaft power equals the aerodynamic power absorbed from the
+//! blades plus the damper dissipation (within 1 % of the shaft power, as the hover test holds),
+//! over a revolution 31 revolutions after the trim: the lag motion settles slowly, and the
+//! balance measured on the revolution right after the trim was off by 10.3 % (shaft 628 kW
+//! against 693 kW), 13 revolutions later by 2.0 %, 31 later by 0.72 % (2026-12-25).
+//!
 //! # Fan plot
 //! Bowen-Davies's UH-60A fan plot (PhD dissertation, University of Maryland, 2015, as digitized in
 //! the public SONATA repository: `data/uh60a_fan_bowen_davies.csv`) at 100 % N_R against
@@ -294,6 +305,46 @@ pub fn flap_lag_checks() -> anyhow::Result<Vec<Check>> {
     Ok(out)
 }
 
+/// Revolutions marched at the trimmed strokes before the energy balance of `uh60a_trim_c8513`.
+const ENERGY_SETTLE_REVS: usize = 30;
+
+/// `uh60a_trim_c8513` (module docs).
+pub fn trim_checks() -> anyhow::Result<Vec<Check>> {
+    let m = RotorModel::load("uh60a")?;
+    let c = crate::model::condition::Condition::load("c8513")?;
+    let t = super::study::trim_rotor(
+        &m,
+        &c,
+        super::aeroelastic::AeroelasticOptions::default(),
+        super::study::trim_options(40)?,
+        &mut |_| {},
+    )?;
+    let h = t.revolution.mean_hub();
+    let tr = t.targets.thrust_n * t.targets.radius_m;
+    // the energy balance needs a periodic revolution: the lag motion settles slowly (the lag
+    // damper alone takes tens of revolutions), so march on at the trimmed strokes first (module
+    // docs: 10.3 % off right after the trim, 0.72 % after 30 more revolutions)
+    let mut r = t.rotor;
+    let u = t.trim.u_m;
+    let mut rev = r.revolution(&mut |_| u)?;
+    for _ in 0..ENERGY_SETTLE_REVS {
+        rev = r.revolution(&mut |_| u)?;
+    }
+    let [shaft, aero, damper] = rev.mean_power();
+    Ok(vec![
+        Check::new("thrust_n", t.targets.thrust_n, h[2], 0.01),
+        Check::with_scale("mx_nm", t.targets.mx_nm, h[3], tr, 0.01),
+        Check::with_scale("my_nm", t.targets.my_nm, h[4], tr, 0.01),
+        Check::new(
+            "shaft_power_w_vs_aero_plus_damper",
+            shaft,
+            aero + damper,
+            0.01,
+        ),
+        Check::info("trim_revolutions", t.trim.revs as f64),
+    ])
+}
+
 /// The rotor's verification cases.
 pub fn cases() -> Vec<Case> {
     vec![
@@ -314,6 +365,12 @@ pub fn cases() -> Vec<Case> {
             description: "hingeless rigid blade on root springs in hover, flap-lag (Ormiston & Hodges 1972): closed forms at zero pitch, trace and conservative limits, the instability band about nu_zeta = nu_beta without elastic coupling",
             fast: true,
             run: flap_lag_checks,
+        },
+        Case {
+            name: "uh60a_trim_c8513",
+            description: "embedded UH-60A trimmed on its servos at c8513: the revolution after the trim against the targets (1 %), shaft power against aerodynamic plus damper power (energy balance, 1 %)",
+            fast: false,
+            run: trim_checks,
         },
     ]
 }
