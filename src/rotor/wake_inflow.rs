@@ -32,7 +32,10 @@
 //!    into the newest rings. This is the Weissinger-type solve of the rigid lifting line
 //!    ([`crate::aero::wake::lifting`]) with the section's own lift in place of the polar;
 //! 5. **induced velocity**: the Biot-Savart sum of the whole wake (every blade's bound vortex
-//!    and trailed filaments) at the collocation points, interpolated linearly in r/R to the
+//!    and trailed filaments; every segment from the roll-up age on with at least the
+//!    blade-vortex interaction core `wake.bvi_core_over_c` x chord,
+//!    [`FreeWake::induced_at_blades`]: a lifting line cannot resolve a vortex within about a
+//!    chord, docs/rotor.md) at the collocation points, interpolated linearly in r/R to the
 //!    stations (held constant beyond the outermost collocation points; extrapolating linearly
 //!    toward the tip, where the tip vortex's downwash rises, made the coarse hover case diverge), is held over the next
 //!    rotor step, like the finite-state inflow states, on every Newton iterate.

@@ -792,9 +792,10 @@ impl FreeWake {
         Ok(self.eval.induce(&seg, pts, self.opts.physics.core)?)
     }
 
-    /// Induced velocity (m/s) at `pts` from the current wake with the blades' lifting lines
-    /// moved on to `front` (index `b * trailers + m`, m, frame H) since the last step
-    /// ([`Self::segments_from`]): between the wake steps of a driven wake.
+    /// Induced velocity (m/s) at `pts` on the blades from the current wake with the blades'
+    /// lifting lines moved on to `front` (index `b * trailers + m`, m, frame H) since the last
+    /// step ([`Self::segments_from`]): between the wake steps of a driven wake; the segments as
+    /// the blades see them, with the interaction core of [`Self::induced_at_blades`].
     pub fn induced_at_with_front(
         &self,
         front: &[[f64; 3]],
