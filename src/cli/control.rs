@@ -209,7 +209,8 @@ pub fn run(a: ControlArgs) -> anyhow::Result<i32> {
     let tr = trimmed_rotor(
         &m,
         &cond,
-        (a.rotor.dpsi_deg, a.max_trim_revs),
+        a.rotor.dpsi_deg,
+        a.max_trim_revs,
         a.rotor.backend.backend,
         &mut progress,
     )?;

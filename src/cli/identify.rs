@@ -308,7 +308,8 @@ fn run_rotor(a: &IdentifyArgs, method: &Method) -> anyhow::Result<i32> {
     let tr = trimmed_rotor(
         &m,
         &cond,
-        (a.dpsi_deg, a.max_trim_revs),
+        a.dpsi_deg,
+        a.max_trim_revs,
         a.backend.backend,
         &mut progress,
     )?;

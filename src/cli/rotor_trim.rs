@@ -7,7 +7,7 @@ use hhc::model::condition::Condition;
 use hhc::rotor::aeroelastic::AeroelasticOptions;
 use hhc::rotor::history::{run_rotor, RunSpec, ServoTable};
 use hhc::rotor::study::{self, TrimState};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct TrimArgs {
@@ -57,10 +57,6 @@ pub struct RunArgs {
     pub backend: super::BackendArg,
 }
 
-fn out_dir(p: &Path) -> anyhow::Result<()> {
-    super::create_out_dir(p)
-}
-
 pub fn run_trim(a: TrimArgs) -> anyhow::Result<i32> {
     let r = &a.rotor;
     let m = super::rotor::load_model(&r.model, r.kpl_lb_per_ft)?;
@@ -68,7 +64,7 @@ pub fn run_trim(a: TrimArgs) -> anyhow::Result<i32> {
     check_dpsi(r.dpsi_deg)?;
     let topts = study::trim_options(a.max_revs)
         .map_err(|e| bad_input(format!("--max-revs {}: {}", a.max_revs, e.0)))?;
-    out_dir(&a.out)?;
+    super::create_out_dir(&a.out)?;
     let aopts = AeroelasticOptions {
         dpsi_deg: r.dpsi_deg,
         backend: r.backend.backend,
@@ -134,7 +130,7 @@ pub fn run_run(a: RunArgs) -> anyhow::Result<i32> {
     };
     spec.validate()
         .map_err(|e| bad_input(format!("hhc rotor run: {}", e.0)))?;
-    out_dir(&a.out)?;
+    super::create_out_dir(&a.out)?;
     let run = run_rotor(&m, &cond, &spec, &mut |what, k, n, thrust| match thrust {
         Some(t) => eprintln!("{what} rev {k}/{n}: mean thrust {t:.1} N"),
         None => eprintln!("{what} rev {k}/{n}"),

@@ -7,20 +7,17 @@
 //! update, the LQG's by its closed-loop poles. Measured: 7e-14, 4.5e-9 and 3.4e-11 of |y0|;
 //! the tolerances 1e-9, 1e-6 and 1e-8 leave the closed loop's 80 revolutions room.
 
-use super::lqg::{design, kalman, NoiseOptions, Weights};
+use super::lqg::{design, kalman, NoiseOptions};
 use super::nonlinear::control::{open_loop, run_controller, t_matrix, Controller, RunOptions};
 use super::nonlinear::testplant::{
-    example_conversion, example_problem, example_rotor, EXAMPLE_TRIM_M,
+    example_conversion, example_problem, example_rotor, example_weights, EXAMPLE_TRIM_M,
 };
 use crate::verify::{Case, Check};
 
 fn optimum_checks() -> anyhow::Result<Vec<Check>> {
     let r = example_rotor();
     let p = example_problem(&r);
-    let w = Weights {
-        alpha: [1.0; 6],
-        beta: [1e-2; 6],
-    };
+    let w = example_weights();
     let d = design(&p, &kalman(&p, &NoiseOptions::default())?, &w)?;
     let exact = RunOptions {
         revs: 80,

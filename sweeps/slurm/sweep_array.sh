@@ -35,7 +35,7 @@ if ! command -v "$HHC" >/dev/null; then
     echo "sweep_array.sh: HHC = '$HHC' is not an executable (cargo build --release, or set HHC)" >&2
     exit 2
 fi
-echo "sweep_array.sh: task $K of $SHARDS on $(hostname), $THREADS CPUs, $JOBS cases at once, $(date -Is)"
+echo "sweep_array.sh: task $K of $SHARDS on ${HOSTNAME:-$(uname -n)}, $THREADS CPUs, $JOBS cases at once, $(date -Is)"
 # Exit code 1 (the shard ran, some cases failed: they are rows of the summary) lets the merge run;
 # any other failure (2 bad input, 127 no binary, 137 killed, ...) is the task's exit code, which
 # cancels the merge job.

@@ -10,21 +10,10 @@ use crate::hhc::nonlinear::testplant::QuasiStaticRotor;
 use crate::hhc::nonlinear::Sampling;
 use std::f64::consts::PI;
 
-const OMEGA: f64 = crate::hhc::nonlinear::testplant::EXAMPLE_OMEGA_RAD_S;
-pub(super) const TRIM: [f64; 3] = crate::hhc::nonlinear::testplant::EXAMPLE_TRIM_M;
-
-pub(super) fn conv() -> HhcConversion {
-    crate::hhc::nonlinear::testplant::example_conversion()
-}
-
-/// The example rotor of [`crate::hhc::nonlinear::testplant::example_rotor`].
-pub(super) fn rotor() -> QuasiStaticRotor {
-    crate::hhc::nonlinear::testplant::example_rotor()
-}
-
-pub(super) fn problem(r: &QuasiStaticRotor) -> LqgProblem {
-    crate::hhc::nonlinear::testplant::example_problem(r)
-}
+pub(super) use crate::hhc::nonlinear::testplant::{
+    example_conversion as conv, example_problem as problem, example_rotor as rotor,
+    example_weights as weights, EXAMPLE_OMEGA_RAD_S as OMEGA, EXAMPLE_TRIM_M as TRIM,
+};
 
 /// The design problem of the test rotor and its LQG design with [`weights`].
 pub(super) fn designed(r: &QuasiStaticRotor) -> (LqgProblem, crate::hhc::lqg::LqgDesign) {
@@ -32,13 +21,6 @@ pub(super) fn designed(r: &QuasiStaticRotor) -> (LqgProblem, crate::hhc::lqg::Lq
     let est = kalman(&p, &NoiseOptions::default()).unwrap();
     let d = design(&p, &est, &weights()).unwrap();
     (p, d)
-}
-
-pub(super) fn weights() -> Weights {
-    Weights {
-        alpha: [1.0; 6],
-        beta: [1e-2; 6],
-    }
 }
 
 fn check_run(run: &ControlRun, u_opt: &[f64; 6], y_opt: &[f64; 6], tol: f64) {

@@ -14,7 +14,7 @@
 
 use super::control::ControlRun;
 use super::output::{component_rows, mean_hub_change};
-use super::study::{design_controllers, run_controllers, trimmed_rotor, Stage, StudyOptions};
+use super::study::{design_controllers, run_controllers, Stage, StudyOptions};
 use super::NonlinearError;
 use crate::hhc::lqg::{LqgDesign, LqgProblem};
 use crate::hhc::plant::Plant;
@@ -51,13 +51,7 @@ pub fn run_held_out(
     opts: &StudyOptions,
     progress: &mut (dyn FnMut(Stage) + Send),
 ) -> Result<HeldOut, NonlinearError> {
-    let tr = trimmed_rotor(
-        m,
-        c,
-        (opts.dpsi_deg, opts.max_trim_revs),
-        opts.backend,
-        &mut |r| progress(Stage::Trim(r)),
-    )?;
+    let tr = opts.trim(m, c, progress)?;
     let problem = LqgProblem::from_plant(plant, sample_time_s)?;
     let run = opts.run_options(&tr);
     let controllers = design_controllers(&problem, plant, design, &run)?;

@@ -57,7 +57,8 @@ impl std::fmt::Debug for TrimmedRotor {
 pub fn trimmed_rotor(
     m: &RotorModel,
     c: &Condition,
-    (dpsi_deg, max_revs): (f64, usize),
+    dpsi_deg: f64,
+    max_revs: usize,
     backend: crate::compute::Backend,
     progress: &mut dyn FnMut(&TrimRecord),
 ) -> Result<TrimmedRotor, NonlinearError> {
@@ -139,6 +140,24 @@ impl Default for StudyOptions {
 }
 
 impl StudyOptions {
+    /// The rotor `m` trimmed at `c` with these options' step, trim revolutions and backend,
+    /// each trim revolution reported as [`Stage::Trim`].
+    pub fn trim(
+        &self,
+        m: &RotorModel,
+        c: &Condition,
+        progress: &mut (dyn FnMut(Stage) + Send),
+    ) -> Result<TrimmedRotor, NonlinearError> {
+        trimmed_rotor(
+            m,
+            c,
+            self.dpsi_deg,
+            self.max_trim_revs,
+            self.backend,
+            &mut |r| progress(Stage::Trim(r)),
+        )
+    }
+
     /// The controller runs' options on the trimmed rotor `tr`: [`Self::run`], with the trim hold
     /// of `tr`'s Jacobian when [`Self::hold_trim_relax`] asks for one.
     pub fn run_options(&self, tr: &TrimmedRotor) -> RunOptions {
@@ -255,13 +274,7 @@ pub fn study(
             return Err(InputError(format!("hold_trim relax = {r}: must be in (0, 1]")).into());
         }
     }
-    let tr = trimmed_rotor(
-        m,
-        c,
-        (opts.dpsi_deg, opts.max_trim_revs),
-        opts.backend,
-        &mut |r| progress(Stage::Trim(r)),
-    )?;
+    let tr = opts.trim(m, c, progress)?;
     let exp = run_experiment(&tr.rotor, tr.trim_m, &tr.conv, &opts.experiment, &mut |i| {
         progress(Stage::Experiment(i))
     })?;
@@ -350,13 +363,7 @@ fn ensemble_plant(
     t_rev: f64,
     progress: &mut (dyn FnMut(Stage) + Send),
 ) -> Result<EnsemblePlant, NonlinearError> {
-    let tr = trimmed_rotor(
-        m,
-        c,
-        (opts.dpsi_deg, opts.max_trim_revs),
-        opts.backend,
-        &mut |r| progress(Stage::Trim(r)),
-    )?;
+    let tr = opts.trim(m, c, progress)?;
     let exp = run_experiment(
         &tr.rotor,
         tr.trim_m,

@@ -203,6 +203,14 @@ pub fn example_rotor() -> QuasiStaticRotor {
     )
 }
 
+/// The uniform LQG weights of the example studies (alpha 1, beta 0.01).
+pub fn example_weights() -> crate::hhc::lqg::Weights {
+    crate::hhc::lqg::Weights {
+        alpha: [1.0; 6],
+        beta: [1e-2; 6],
+    }
+}
+
 /// The LQG design problem of `r` on its exact plant, sampled once a revolution.
 pub fn example_problem(r: &QuasiStaticRotor) -> crate::hhc::lqg::LqgProblem {
     use crate::hhc::plant::{Plant, PlantMeta};
