@@ -7,13 +7,20 @@
 // of the plant and the LQG compensator (Kalman predictor gain L, shared) for `steps` samples,
 // reduced to residual + amplitude penalty. Matrices row-major, at most NMAX plant states.
 //
+// With a truth plant (`nt > 0`: the loop is to run on another plant, `ga_truth.wgsl`) this pass
+// stops after the synthesis: it writes K_x (6 x n) and K_d (6 x 6) to `gains` (GSTRIDE words per
+// candidate) and (0, 0, 0, 1) to the output, or the failure as usual.
+//
 // Bindings: 0 params (uniform), 1 plant data (A, B, C, D, L, P, G0, y0, y_max, u_max), 2 genes
-// (12 per candidate), 3 output vec4 (fitness, residual, max amplitude rad, ok).
+// (12 per candidate), 3 output vec4 (fitness, residual, max amplitude rad, ok: 1 yes, 0 no, -1
+// the loop was cut short by the driver), 4 gains (one placeholder word without a truth plant).
 
 const NU: u32 = 6u;
 const NY: u32 = 6u;
 const NMAX: u32 = 16u;
 const WG: u32 = 64u;
+// words of K_x (6 x NMAX) and K_d (6 x 6) per candidate in `gains`
+const GSTRIDE: u32 = 132u;
 const LOG2_10: f32 = 3.321928094887362;
 
 alias M = array<f32, 256>;
@@ -24,7 +31,8 @@ struct Params {
     window: u32,
     sda_iters: u32,
     n_cand: u32,
-    pad0: u32,
+    // truth-plant states (0: the loop runs here, on the design plant)
+    nt: u32,
     pad1: u32,
     pad2: u32,
     amp_limit: f32,
@@ -37,6 +45,7 @@ struct Params {
 @group(0) @binding(1) var<storage, read> plant: array<f32>;
 @group(0) @binding(2) var<storage, read> genes: array<f32>;
 @group(0) @binding(3) var<storage, read_write> result: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> gains: array<f32>;
 
 fn finite(v: f32) -> bool {
     return (bitcast<u32>(v) & 0x7f800000u) != 0x7f800000u;
@@ -332,6 +341,17 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     var kd: M;
     mm(&t1, &mg, &kd, NU, NU, NY);
 
+    if (prm.nt > 0u) {
+        for (var i = 0u; i < NU * n; i++) {
+            gains[id * GSTRIDE + i] = kx[i];
+        }
+        for (var i = 0u; i < NU * NY; i++) {
+            gains[id * GSTRIDE + NU * n + i] = kd[i];
+        }
+        result[id] = vec4<f32>(0.0, 0.0, 0.0, 1.0);
+        return;
+    }
+
     // Closed loop from rest.
     var x: array<f32, 16>;
     var zx: array<f32, 16>;
@@ -341,6 +361,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     var amp: array<f32, 3>;
     var acc = 0.0;
     let start = select(0u, prm.steps - prm.window, prm.steps > prm.window);
+    // samples run: fewer than `steps` when the driver cut the loop short (Mesa's llvmpipe stops
+    // an invocation after 65535 loop iterations in all), reported as w = -1
+    var done = 0u;
     for (var k = 0u; k < prm.steps; k++) {
         var u: array<f32, 6>;
         for (var i = 0u; i < NU; i++) {
@@ -397,6 +420,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         x = xn;
         zx = zxn;
+        done += 1u;
         if (k >= start) {
             for (var i = 0u; i < NY; i++) {
                 let v = y[i] / plant[o_ys + i];
@@ -409,6 +433,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 }
             }
         }
+    }
+    if (done != prm.steps) {
+        result[id] = vec4<f32>(prm.fail_fitness, 0.0, 0.0, -1.0);
+        return;
     }
     var base = 0.0;
     for (var i = 0u; i < NY; i++) {

@@ -146,3 +146,161 @@ fn gpu_fitness_matches_cpu_f32() {
         assert!(gpu::evaluate(ctx, &p, &prm, &[]).unwrap().is_empty());
     }
 }
+
+/// The lagged plant with unmodelled dynamics: 60 more states in 2 x 2 blocks (lightly damped
+/// oscillators, spectral radius 0.55-0.85, a sparse block-diagonal `A` like the identified full
+/// model's) driven by every input and seen by every output at about a tenth of the plant's dc
+/// gain. Returns the design problem, its estimator and the augmented truth problem.
+fn plant_with_unmodelled_dynamics() -> (
+    hhc::hhc::lqg::LqgProblem,
+    hhc::hhc::lqg::Estimator,
+    hhc::hhc::lqg::LqgProblem,
+) {
+    let p = lagged_plant(0.05, 3).unwrap();
+    let est = kalman(&p, &NoiseOptions::default()).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let (n0, extra) = (p.sys.nstates(), 60);
+    let n = n0 + extra;
+    let mut a = DMatrix::zeros(n, n);
+    a.view_mut((0, 0), (n0, n0)).copy_from(&p.sys.a);
+    for k in 0..extra / 2 {
+        let rho: f64 = rng.random_range(0.55..0.85);
+        let th: f64 = rng.random_range(0.3..2.5);
+        let i = n0 + 2 * k;
+        a[(i, i)] = rho * th.cos();
+        a[(i, i + 1)] = -rho * th.sin();
+        a[(i + 1, i)] = rho * th.sin();
+        a[(i + 1, i + 1)] = rho * th.cos();
+    }
+    let mut b = DMatrix::zeros(n, 6);
+    b.view_mut((0, 0), (n0, 6)).copy_from(&p.sys.b);
+    let mut c = DMatrix::zeros(6, n);
+    c.view_mut((0, 0), (6, n0)).copy_from(&p.sys.c);
+    // the plant's output per rad at dc is about 2000 N / u_max; the extra modes add ~10 %
+    let g = 200.0 / p.u_max_rad[0];
+    for i in n0..n {
+        for j in 0..6 {
+            b[(i, j)] = rng.random_range(-1.0..1.0);
+            c[(j, i)] = g * rng.random_range(-0.05..0.05);
+        }
+    }
+    let sys = hhc::control::StateSpace::new(a, b, c, p.sys.d.clone(), p.sys.dt).unwrap();
+    let truth = hhc::hhc::lqg::LqgProblem::new(sys, p.y0, p.y_max, p.u_max_rad).unwrap();
+    (p, est, truth)
+}
+
+/// The shader on a truth plant (the main job's full-model check: the loop closed on a 72-state
+/// sparse plant, the compensator on the 12-state design plant) against the f32 CPU kernel: the
+/// same candidates succeed, the fitness agrees to 1e-3 relative over the 200-step loop (f32:
+/// the two sum in the same order, but the GPU may fuse multiply-adds), and the truth plant
+/// matters (the fitness differs from the design-plant loop's by more than 1e-2 for some).
+#[test]
+fn gpu_fitness_on_a_truth_plant_matches_cpu_f32() {
+    let Some(ctx) = common::gpu_or_skip("gpu_fitness_on_a_truth_plant_matches_cpu_f32") else {
+        return;
+    };
+    let (p, est, truth) = plant_with_unmodelled_dynamics();
+    let plain = fitness_plant(&p, &est, None).unwrap();
+    let checked = fitness_plant(&p, &est, Some(&truth)).unwrap();
+    assert_eq!(checked.truth.as_ref().unwrap().n, 72);
+    let prm = FitnessParams::default();
+    for count in [1usize, 63, 257] {
+        let g = candidates(count, 100 + count as u64);
+        let a = gpu::evaluate(ctx, &checked, &prm, &g).unwrap();
+        let b = evaluate_cpu_f32(&checked, &prm, &g);
+        let base = evaluate_cpu_f32(&plain, &prm, &g);
+        let (mut worst, mut moved, mut ok) = (0.0f64, 0.0f64, 0);
+        for ((x, y), z) in a.iter().zip(&b).zip(&base) {
+            assert_eq!(x.ok, y.ok, "x{count}: {x:?} vs {y:?}");
+            if y.ok {
+                ok += 1;
+                worst = worst.max(rel(x.fitness, y.fitness));
+                if z.ok {
+                    moved = moved.max(rel(y.fitness, z.fitness));
+                }
+            }
+        }
+        println!(
+            "truth x{count}: {ok} ok, GPU vs CPU f32 worst {worst:.2e}, truth vs design plant \
+             up to {moved:.2e}"
+        );
+        assert!(ok * 4 >= count * 3, "x{count}: only {ok} succeeded");
+        assert!(worst <= 1e-3, "x{count}: {worst:.3e}");
+        if count > 1 {
+            assert!(moved > 1e-2, "x{count}: the truth plant changed nothing");
+        }
+    }
+}
+
+/// `tune` with a check plant on `--backend gpu`: the GA's fitness goes through the shader (the
+/// main job's set-up: design on the reduction, the loop on the full model, the measured steady
+/// term on the CPU), and the tuned design's exact f64 fitness is within 10 % of the CPU run's
+/// with the same seed (f32 differences in the fitness may change the GA's path, not the
+/// quality of what it finds).
+#[test]
+fn tuning_with_a_check_plant_runs_on_the_shader() {
+    let Some(_ctx) = common::gpu_or_skip("tuning_with_a_check_plant_runs_on_the_shader") else {
+        return;
+    };
+    use hhc::compute::Backend;
+    use hhc::hhc::ga::tune::{tune, TuneOptions};
+    let (p, est, truth) = plant_with_unmodelled_dynamics();
+    let mut o = TuneOptions::new();
+    o.ga.population = 32;
+    o.ga.generations = 8;
+    o.backend = Backend::Cpu;
+    let cpu = tune(&p, &est, &o, Some(&truth)).unwrap();
+    o.backend = Backend::Gpu;
+    let gpu = tune(&p, &est, &o, Some(&truth)).unwrap();
+    println!(
+        "tuned with the check plant: CPU exact fitness {:.5e}, GPU {:.5e}",
+        cpu.eval.fitness, gpu.eval.fitness
+    );
+    assert!(gpu.eval.ok && gpu.eval.residual < 1.0, "{:?}", gpu.eval);
+    assert!(
+        rel(gpu.eval.fitness, cpu.eval.fitness) <= 0.1,
+        "{:?} vs {:?}",
+        gpu.eval,
+        cpu.eval
+    );
+}
+
+/// A long fitness loop (3000 samples) is either right or an error, never a silent garbage
+/// fitness: Mesa's llvmpipe stops a shader invocation after 65535 loop iterations in all, which
+/// cut the design-plant loop at about 400 samples and returned a perfect 0; the shaders count
+/// their samples and the host reports the cut. The truth-plant pass spreads its loop over a
+/// workgroup and runs to the end.
+#[test]
+fn long_loops_are_right_or_an_error_on_the_gpu() {
+    let Some(ctx) = common::gpu_or_skip("long_loops_are_right_or_an_error_on_the_gpu") else {
+        return;
+    };
+    let p = lagged_plant(0.05, 3).unwrap();
+    let est = kalman(&p, &NoiseOptions::default()).unwrap();
+    let prm = FitnessParams {
+        steps: 3000,
+        ..FitnessParams::default()
+    };
+    let g = candidates(5, 3);
+    for (name, plant) in [
+        ("design", fitness_plant(&p, &est, None).unwrap()),
+        ("truth", fitness_plant(&p, &est, Some(&p)).unwrap()),
+    ] {
+        let cpu = evaluate_cpu_f32(&plant, &prm, &g);
+        match gpu::evaluate(ctx, &plant, &prm, &g) {
+            Ok(v) => {
+                for (x, y) in v.iter().zip(&cpu) {
+                    assert_eq!(x.ok, y.ok, "{name}: {x:?} vs {y:?}");
+                    assert!(rel(x.fitness, y.fitness) <= 1e-3, "{name}: {x:?} vs {y:?}");
+                }
+                println!("{name}: 3000 samples on the GPU agree with the CPU");
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                println!("{name}: {msg}");
+                assert!(msg.contains("cut the shader"), "{name}: {msg}");
+                assert_eq!(name, "design", "the truth pass must not be cut");
+            }
+        }
+    }
+}

@@ -17,7 +17,7 @@
 //!    augmented state `[x; d]`, shared by all candidates because it does not depend on the
 //!    weights) from rest for `steps` samples — on the design plant, or, when
 //!    [`PlantData::truth`] is given, on that plant (the compensator's predictor still runs on the
-//!    design plant: a design on the reduced model judged on the full one; CPU kernels only);
+//!    design plant: a design on the reduced model judged on the full one);
 //! 4. reduces it to the fitness
 //!    `J = mean_window(sum_i (y_i / y_max_i)^2) / sum_i (y0_i / y_max_i)^2
 //!         + amp_penalty * sum_pairs max(0, a_j / a_lim - 1)`,
@@ -83,7 +83,7 @@ pub struct PlantData<T> {
 
 /// A simulation ("truth") plant `x[k+1] = A x + B u`, `y = C x + D u + y0` with `A` sparse (CSR:
 /// the identified full model is block-diagonal, 4 x 4 blocks per channel), `B`, `C`, `D` dense
-/// row-major. Only the f32 CPU kernel and the f64 reference simulate it (the shader does not).
+/// row-major. The f32 CPU kernel, the f64 reference and the shader simulate it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TruthPlant<T> {
     /// Number of states.
@@ -334,9 +334,9 @@ pub fn evaluate_f64(
         .collect()
 }
 
-/// Evaluate on the backend: the shader when a GPU is resolved and the plant fits it
-/// ([`gpu::MAX_STATES`], no truth plant), else the f32 CPU kernel. `auto` falls back to the CPU on a GPU failure
-/// (with a warning); `gpu` reports it.
+/// Evaluate on the backend: the shader when a GPU is resolved and the design plant fits it
+/// ([`gpu::MAX_STATES`]; a truth plant of any size), else the f32 CPU kernel. `auto` falls back
+/// to the CPU on a GPU failure (with a warning); `gpu` reports it.
 pub fn evaluate(
     backend: Backend,
     plant: &PlantData<f64>,
@@ -344,7 +344,7 @@ pub fn evaluate(
     genes: &[[f64; GENES]],
 ) -> Result<Vec<Eval>, ComputeError> {
     match crate::compute::resolve(backend)? {
-        Resolved::Gpu(ctx) if plant.n <= gpu::MAX_STATES && plant.truth.is_none() => {
+        Resolved::Gpu(ctx) if plant.n <= gpu::MAX_STATES => {
             match gpu::evaluate(ctx, plant, prm, genes) {
                 Ok(v) => Ok(v),
                 Err(e) if backend == Backend::Auto => {
@@ -354,15 +354,8 @@ pub fn evaluate(
                 Err(e) => Err(e),
             }
         }
-        Resolved::Gpu(_) if backend == Backend::Gpu && plant.truth.is_some() => {
-            Err(ComputeError::Gpu(
-                "the GA fitness shader simulates the design plant only: a fitness on a separate \
-                 truth plant (the full-model check) runs on the CPU (--backend cpu or auto)"
-                    .into(),
-            ))
-        }
         Resolved::Gpu(_) if backend == Backend::Gpu => Err(ComputeError::Gpu(format!(
-            "the GA fitness shader takes at most {} plant states, the plant has {}",
+            "the GA fitness shader takes at most {} design-plant states, the plant has {}",
             gpu::MAX_STATES,
             plant.n
         ))),

@@ -398,7 +398,7 @@ fn normalized_weights(w: &Weights) -> (nalgebra::Matrix6<f64>, nalgebra::Matrix6
 
 /// Run the GA on `problem` and return the best f64 design. With `check` (the identified full
 /// model of a design made on its reduced plant) the batched fitness simulates each candidate's
-/// loop on the check plant (the gains still come from `problem`; CPU kernels only), so that the
+/// loop on the check plant (the gains still come from `problem`; the shader or the CPU kernel), so that the
 /// GA is steered by the loop with the dynamics the reduction dropped, and a re-synthesized
 /// candidate whose loop with the check plant is unstable is rejected.
 pub fn tune(
