@@ -104,3 +104,57 @@ fn bench_wake_bad_sizes_exit_2() {
         assert!(err.contains(opt) && err.contains("must be in"), "{err}");
     }
 }
+
+/// `hhc bench ga` on the committed UH-60A plant folder: the loop on the 144-state full model,
+/// the dump the numpy peer reads (one fitness row per candidate, the dense full model), and bad
+/// input (population 0, a folder that is no plant) exits 2 naming it.
+#[test]
+fn bench_ga_times_and_dumps_the_fitness() {
+    let plant = concat!(env!("CARGO_MANIFEST_DIR"), "/data/plants/uh60a_c8513");
+    let dir = std::env::temp_dir().join(format!("hhc_bench_ga_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = Command::new(env!("CARGO_BIN_EXE_hhc"))
+        .args([
+            "bench",
+            "ga",
+            "--plant",
+            plant,
+            "--population",
+            "16",
+            "--seconds",
+            "0.01",
+        ])
+        .args(["--backend", "cpu", "--dump"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        text.contains("loop on the full model (144 states") && text.contains("candidates/s"),
+        "{text}"
+    );
+    let lines = |f: &str| {
+        std::fs::read_to_string(dir.join(f))
+            .unwrap()
+            .lines()
+            .count()
+    };
+    assert_eq!(lines("fitness.csv"), 17);
+    assert_eq!(lines("genes.csv"), 16);
+    assert_eq!(lines("truth_a.csv"), 144);
+    std::fs::remove_dir_all(&dir).unwrap();
+    for (args, what) in [
+        (vec!["--population", "0"], "--population 0"),
+        (vec!["--plant", env!("CARGO_MANIFEST_DIR")], "plant.toml"),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_hhc"))
+            .args(["bench", "ga", "--backend", "cpu"])
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(what), "{err}");
+    }
+}

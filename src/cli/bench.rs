@@ -1,5 +1,6 @@
 //! `hhc bench biot-savart --n N --m M [--backend ...] [--precision f32|f64]` and
-//! `hhc bench wake [--blades B --trailers T --dpsi-deg D --ages A] [--method tree|direct] [--tol E]`.
+//! `hhc bench wake [--blades B --trailers T --dpsi-deg D --ages A] [--method tree|direct] [--tol E]`
+//! and `hhc bench ga` (`bench_ga`).
 
 use super::BackendArg;
 use hhc::compute::biot_savart::{cpu_f32, gpu, induce_f64, random_case, CoreModel};
@@ -14,6 +15,10 @@ pub enum BenchCommand {
     /// (build + evaluation) or the direct sum; prints the error against the f64 direct sum at
     /// 512 sample nodes.
     Wake(WakeArgs),
+    /// Time the GA's batched LQG fitness on an identified plant folder (design on the reduced
+    /// model, the loop closed on the full model, as `hhc design` runs it); `--dump DIR` writes
+    /// the inputs and results for the numpy peer (benches/peers/ga_fitness_numpy.py).
+    Ga(super::bench_ga::GaArgs),
 }
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -124,6 +129,7 @@ pub fn run(c: BenchCommand) -> anyhow::Result<i32> {
     match c {
         BenchCommand::BiotSavart(a) => biot_savart(a),
         BenchCommand::Wake(a) => wake(a),
+        BenchCommand::Ga(a) => super::bench_ga::run(a),
     }
 }
 

@@ -2,6 +2,7 @@
 
 mod aero;
 mod bench;
+mod bench_ga;
 mod cms;
 mod control;
 mod ctrl;

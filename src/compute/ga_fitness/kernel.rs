@@ -692,7 +692,9 @@ pub(crate) fn finish<T: Real>(
 /// The closed loop of the compensator (predictor on the design plant `p`) with the truth plant
 /// `t` (sparse `A`): the window's sum of squared normalized outputs and the largest amplitude of
 /// each harmonic pair. The same sequence as the design-plant loop ([`simulate`]): command from
-/// the predicted state, outputs of the truth, innovation against the prediction, updates.
+/// the predicted state, outputs of the truth, innovation against the prediction, updates. `B`
+/// and `C` are summed over their nonzeros only (for finite values the same sums as the dense
+/// ones: adding an exact zero product changes nothing).
 #[inline(always)]
 fn simulate_on_truth<T: Num>(
     p: &PlantData<T>,
@@ -724,8 +726,8 @@ fn simulate_on_truth<T: Num>(
         let mut e = [T::ZERO; NY];
         for i in 0..NY {
             let mut sy = p.y0[i];
-            for j in 0..nt {
-                sy += t.c[i * nt + j] * xt[j];
+            for q in t.c_csr.rows[i]..t.c_csr.rows[i + 1] {
+                sy += t.c_csr.vals[q] * xt[t.c_csr.cols[q]];
             }
             let mut sz = zd[i];
             for j in 0..n {
@@ -743,8 +745,8 @@ fn simulate_on_truth<T: Num>(
             for q in t.a_rows[i]..t.a_rows[i + 1] {
                 s += t.a_vals[q] * xt[t.a_cols[q]];
             }
-            for j in 0..NU {
-                s += t.b[i * NU + j] * u[j];
+            for q in t.b_csr.rows[i]..t.b_csr.rows[i + 1] {
+                s += t.b_csr.vals[q] * u[t.b_csr.cols[q]];
             }
             xtn[i] = s;
         }

@@ -83,7 +83,8 @@ pub struct PlantData<T> {
 
 /// A simulation ("truth") plant `x[k+1] = A x + B u`, `y = C x + D u + y0` with `A` sparse (CSR:
 /// the identified full model is block-diagonal, 4 x 4 blocks per channel), `B`, `C`, `D` dense
-/// row-major. The f32 CPU kernel, the f64 reference and the shader simulate it.
+/// row-major (the CPU kernels use `B` and `C` in compressed rows too; build with
+/// [`TruthPlant::from_dense`]). The f32 CPU kernel, the f64 reference and the shader simulate it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TruthPlant<T> {
     /// Number of states.
@@ -100,32 +101,66 @@ pub struct TruthPlant<T> {
     pub c: Vec<T>,
     /// `D`, 6 x 6.
     pub d: Vec<T>,
+    /// `B` in compressed rows (the identified full model drives each 4-state block from one
+    /// input: one nonzero per row), derived from `b` by [`TruthPlant::from_dense`].
+    pub(crate) b_csr: Csr<T>,
+    /// `C` in compressed rows (each block feeds one output), derived from `c`.
+    pub(crate) c_csr: Csr<T>,
+}
+
+/// A sparse matrix in compressed rows: the nonzeros of row `i` are `vals[rows[i]..rows[i + 1]]`
+/// in the columns `cols[..]`, column order.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Csr<T> {
+    pub(crate) rows: Vec<usize>,
+    pub(crate) cols: Vec<usize>,
+    pub(crate) vals: Vec<T>,
+}
+
+impl Csr<f64> {
+    /// The nonzeros of the dense row-major `r` x `c` matrix `v` (missing entries read as NaN, so
+    /// that a short array fails validation instead of vanishing).
+    fn from_dense(r: usize, c: usize, v: &[f64]) -> Self {
+        let mut rows = Vec::with_capacity(r + 1);
+        let (mut cols, mut vals) = (Vec::new(), Vec::new());
+        rows.push(0);
+        for i in 0..r {
+            for j in 0..c {
+                let x = v.get(i * c + j).copied().unwrap_or(f64::NAN);
+                if x != 0.0 {
+                    cols.push(j);
+                    vals.push(x);
+                }
+            }
+            rows.push(cols.len());
+        }
+        Self { rows, cols, vals }
+    }
+
+    fn cast<T: Num>(&self) -> Csr<T> {
+        Csr {
+            rows: self.rows.clone(),
+            cols: self.cols.clone(),
+            vals: self.vals.iter().map(|&x| T::from_f64(x)).collect(),
+        }
+    }
 }
 
 impl TruthPlant<f64> {
     /// From dense row-major `A` (n x n), `B`, `C`, `D`: the exact zeros of `A` are dropped.
     pub fn from_dense(n: usize, a: &[f64], b: Vec<f64>, c: Vec<f64>, d: Vec<f64>) -> Self {
-        let mut a_rows = Vec::with_capacity(n + 1);
-        let (mut a_cols, mut a_vals) = (Vec::new(), Vec::new());
-        a_rows.push(0);
-        for i in 0..n {
-            for j in 0..n {
-                let v = a.get(i * n + j).copied().unwrap_or(f64::NAN);
-                if v != 0.0 {
-                    a_cols.push(j);
-                    a_vals.push(v);
-                }
-            }
-            a_rows.push(a_cols.len());
-        }
+        let Csr { rows, cols, vals } = Csr::from_dense(n, n, a);
+        let (b_csr, c_csr) = (Csr::from_dense(n, NU, &b), Csr::from_dense(NY, n, &c));
         Self {
             n,
-            a_rows,
-            a_cols,
-            a_vals,
+            a_rows: rows,
+            a_cols: cols,
+            a_vals: vals,
             b,
             c,
             d,
+            b_csr,
+            c_csr,
         }
     }
 
@@ -139,6 +174,8 @@ impl TruthPlant<f64> {
             b: v(&self.b),
             c: v(&self.c),
             d: v(&self.d),
+            b_csr: self.b_csr.cast(),
+            c_csr: self.c_csr.cast(),
         }
     }
 

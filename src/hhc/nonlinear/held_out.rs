@@ -166,3 +166,105 @@ pub fn write_held_out(dir: &Path, design: &HeldOut, held: &[HeldOut]) -> anyhow:
     )?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run whose N/rev fz, mx, my fall by `cut` (fraction) and whose recorded revolutions have
+    /// fz mean 80 kN before and 80 kN (1 + `dthrust`) after, mx mean + 50 N m after, and a 4/rev
+    /// fx of 100 N before and 100 (1 - cut) N after.
+    fn run(controller: &'static str, cut: f64, dthrust: f64) -> ControlRun {
+        let base = [3000.0, 4000.0, 0.0, 1000.0, 600.0, 800.0];
+        let rev = |scale: f64, mean_fz: f64, mx: f64| -> Vec<(f64, [f64; 6])> {
+            (0..90)
+                .map(|k| {
+                    let psi = 4.0 * k as f64;
+                    let c4 = (4.0 * psi.to_radians()).cos();
+                    (psi, [100.0 * scale * c4, 0.0, mean_fz, mx, 0.0, 0.0])
+                })
+                .collect()
+        };
+        ControlRun {
+            controller,
+            baseline_y: base,
+            controlled_y: base.map(|v| v * (1.0 - cut)),
+            u_final_rad: [0.0; 6],
+            max_hhc_rad: 0.01,
+            servo_harmonics_m: [0.0; 6],
+            samples: Vec::new(),
+            baseline_rev: rev(1.0, 80_000.0, 0.0),
+            last_rev: rev(1.0 - cut, 80_000.0 * (1.0 + dthrust), 50.0),
+            baseline_blade_loads: Vec::new(),
+            last_blade_loads: Vec::new(),
+            revs: 12,
+            blades: 4,
+            steady: true,
+            trim_final_m: [0.0; 3],
+        }
+    }
+
+    fn case(label: &str, mu: f64, cw: f64, cut: f64) -> HeldOut {
+        HeldOut {
+            label: label.into(),
+            mu,
+            cw_over_sigma: cw,
+            runs: vec![
+                run("open-loop", cut, 0.02),
+                run("closed-loop", 0.5 * cut, 0.0),
+                run("t-matrix", cut, -0.01),
+            ],
+        }
+    }
+
+    /// The held-out table: one row per condition, controller and component (3 x 3 x 6), the
+    /// design point flagged, the reduction, the thrust and moment change and the uncontrolled fx
+    /// computed from the runs; a plot along mu and along C_W/sigma where two conditions share
+    /// the design's other coordinate, none where only the design point would be on it.
+    #[test]
+    fn held_out_table_and_plots() {
+        let dir = std::env::temp_dir().join(format!("hhc_held_out_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let design = case("c8513", 0.15, 0.076, 0.9);
+        let held = [
+            case("mu030", 0.30, 0.076, 0.5),
+            case("cw090", 0.15, 0.09, 0.2),
+        ];
+        write_held_out(&dir, &design, &held).unwrap();
+        let text = std::fs::read_to_string(dir.join("hhc_held_out.csv")).unwrap();
+        let rows: Vec<Vec<&str>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect())
+            .collect();
+        assert_eq!(rows.len(), 3 * 3 * 6);
+        let find = |cond: &str, ctrl: &str, comp: &str| {
+            rows.iter()
+                .find(|r| r[0] == cond && r[4] == ctrl && r[5] == comp)
+                .unwrap_or_else(|| panic!("{cond} {ctrl} {comp}"))
+        };
+        let num = |s: &str| s.parse::<f64>().unwrap();
+        for (cond, cut) in [("c8513", 0.9), ("mu030", 0.5), ("cw090", 0.2)] {
+            let r = find(cond, "open-loop", "fz");
+            assert_eq!(r[1], if cond == "c8513" { "1" } else { "0" });
+            assert!((num(r[6]) - 5000.0).abs() < 1e-6, "{r:?}");
+            assert!((num(r[8]) - 100.0 * cut).abs() < 1e-3, "{r:?}");
+            assert!((num(r[12]) - 2.0).abs() < 1e-6, "{r:?}");
+            assert!((num(r[13]) - 50.0).abs() < 1e-6, "{r:?}");
+            let fx = find(cond, "open-loop", "fx");
+            assert!((num(fx[6]) - 100.0).abs() < 1e-6, "{fx:?}");
+            assert!((num(fx[8]) - 100.0 * cut).abs() < 1e-3, "{fx:?}");
+            let cl = find(cond, "closed-loop", "my");
+            assert!((num(cl[8]) - 50.0 * cut).abs() < 1e-3, "{cl:?}");
+            assert!((num(find(cond, "t-matrix", "fz")[12]) + 1.0).abs() < 1e-6);
+        }
+        assert!(dir.join("hhc_held_out_mu.svg").is_file());
+        assert!(dir.join("hhc_held_out_cw.svg").is_file());
+        // with only a change of mu, there is nothing to plot against C_W/sigma
+        let dir2 = dir.join("mu_only");
+        write_held_out(&dir2, &design, &held[..1]).unwrap();
+        assert!(dir2.join("hhc_held_out_mu.svg").is_file());
+        assert!(!dir2.join("hhc_held_out_cw.svg").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
