@@ -2,7 +2,10 @@
 //! (`hhc::hhc::lqg::examples::lagged_plant(0.05, 3)`), default fitness (10 SDA steps, 200
 //! closed-loop samples); the f32 CPU kernel (`cpu_f32`: lane-batched, rayon over all cores), the
 //! per-candidate scalar f32 kernel it reproduces bit for bit (`cpu_f32_scalar`, rayon), the f64
-//! reference, and the WGSL shader when an adapter exists (skipped otherwise). Throughput is
+//! reference, and the WGSL shader when an adapter exists (skipped otherwise). A second group,
+//! `ga_fitness_uh60a_check_pop1024`, is the main job's fitness: the committed UH-60A plant folder
+//! (`data/plants/uh60a_c8513`), design on the 12-state reduction, the loop closed on the
+//! 144-state full model (`hhc bench ga` times the same), on the CPU and the GPU. Throughput is
 //! reported in candidates (elements) per second.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -55,5 +58,45 @@ fn bench_fitness(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_fitness);
+fn bench_main_job_fitness(c: &mut Criterion) {
+    use hhc::hhc::lqg::LqgProblem;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/plants/uh60a_c8513");
+    let plant = hhc::hhc::plant::Plant::read(&dir).unwrap();
+    let dt = plant.sample_time_s();
+    let problem = LqgProblem::from_plant(&plant, dt).unwrap();
+    let est = kalman(&problem, &NoiseOptions::default()).unwrap();
+    let check = LqgProblem::check_of(&plant, dt).unwrap().unwrap();
+    let data = fitness_plant(&problem, &est, Some(&check)).unwrap();
+    let prm = FitnessParams::default();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let genes: Vec<[f64; GENES]> = (0..1024)
+        .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
+        .collect();
+    let mut g = c.benchmark_group("ga_fitness_uh60a_check_pop1024");
+    g.sample_size(10).measurement_time(Duration::from_secs(5));
+    g.throughput(Throughput::Elements(genes.len() as u64));
+    g.bench_function("cpu_f32", |b| {
+        b.iter(|| evaluate_cpu_f32(black_box(&data), &prm, &genes))
+    });
+    // hardware adapters only: lavapipe takes minutes per population here
+    match hhc::compute::gpu::hardware_context() {
+        Some(ctx) => {
+            eprintln!("ga_fitness GPU: {}", ctx.describe());
+            g.bench_function("gpu", |b| {
+                b.iter(|| gpu::evaluate(ctx, black_box(&data), &prm, &genes).unwrap())
+            });
+            // the 1e6 candidate-plant evaluations per second of the robust-HHC issue need a
+            // large batch to fill a GPU
+            let many: Vec<[f64; GENES]> = genes.iter().cycle().take(65536).copied().collect();
+            g.throughput(Throughput::Elements(many.len() as u64));
+            g.bench_function("gpu_65536", |b| {
+                b.iter(|| gpu::evaluate(ctx, black_box(&data), &prm, &many).unwrap())
+            });
+        }
+        None => eprintln!("SKIPPED: no hardware adapter (the main job's fitness on the GPU)"),
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_fitness, bench_main_job_fitness);
 criterion_main!(benches);

@@ -49,10 +49,7 @@ pub fn run(a: GaArgs) -> anyhow::Result<i32> {
         )));
     }
     let plant = Plant::read(&a.plant)?;
-    let dt = plant
-        .reduced
-        .dt
-        .unwrap_or(2.0 * std::f64::consts::PI / plant.meta.omega_rad_s);
+    let dt = plant.sample_time_s();
     let problem = LqgProblem::from_plant(&plant, dt)?;
     let est = lqg::kalman(&problem, &NoiseOptions::default())?;
     let check = if a.no_check {

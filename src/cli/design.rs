@@ -130,11 +130,7 @@ pub fn run(a: DesignArgs) -> anyhow::Result<i32> {
         }
         None => None,
     };
-    let dt = match (a.sample_time_s, plant.reduced.dt) {
-        (Some(t), _) => t,
-        (None, Some(dt)) => dt,
-        (None, None) => 2.0 * std::f64::consts::PI / plant.meta.omega_rad_s,
-    };
+    let dt = a.sample_time_s.unwrap_or_else(|| plant.sample_time_s());
     if !(dt.is_finite() && dt > 0.0) {
         return Err(bad_input(format!(
             "--sample-time-s {dt}: must be finite and > 0"

@@ -122,6 +122,14 @@ fn read_model(dir: &Path, dt: Option<f64>) -> Result<StateSpace, InputError> {
 }
 
 impl Plant {
+    /// The sample time of the design (s): the reduced model's, or one rotor revolution when it
+    /// has none (the N/rev harmonics are measured once per revolution).
+    pub fn sample_time_s(&self) -> f64 {
+        self.reduced
+            .dt
+            .unwrap_or(2.0 * std::f64::consts::PI / self.meta.omega_rad_s)
+    }
+
     /// Read a plant folder (errors name the file and the problem).
     pub fn read(dir: &Path) -> Result<Self, InputError> {
         let meta_path = dir.join("plant.toml");
