@@ -1,3 +1,4 @@
+// requires: ga_common.wgsl
 // GA fitness of LQG weight candidates: one invocation per candidate.
 //
 // Transcription of `src/compute/ga_fitness/kernel.rs` (`evaluate`), f32. For the candidate's genes
@@ -15,41 +16,15 @@
 // (12 per candidate), 3 output vec4 (fitness, residual, max amplitude rad, ok: 1 yes, 0 no, -1
 // the loop was cut short by the driver), 4 gains (one placeholder word without a truth plant).
 
-const NU: u32 = 6u;
-const NY: u32 = 6u;
 const NMAX: u32 = 16u;
-const WG: u32 = 64u;
-// words of K_x (6 x NMAX) and K_d (6 x 6) per candidate in `gains`
-const GSTRIDE: u32 = 132u;
 const LOG2_10: f32 = 3.321928094887362;
 
 alias M = array<f32, 256>;
 
-struct Params {
-    n: u32,
-    steps: u32,
-    window: u32,
-    sda_iters: u32,
-    n_cand: u32,
-    // truth-plant states (0: the loop runs here, on the design plant)
-    nt: u32,
-    pad1: u32,
-    pad2: u32,
-    amp_limit: f32,
-    amp_penalty: f32,
-    diverged_ratio: f32,
-    fail_fitness: f32,
-};
 
-@group(0) @binding(0) var<uniform> prm: Params;
-@group(0) @binding(1) var<storage, read> plant: array<f32>;
 @group(0) @binding(2) var<storage, read> genes: array<f32>;
 @group(0) @binding(3) var<storage, read_write> result: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> gains: array<f32>;
-
-fn finite(v: f32) -> bool {
-    return (bitcast<u32>(v) & 0x7f800000u) != 0x7f800000u;
-}
 
 fn load(off: u32, len: u32, m: ptr<function, M>) {
     for (var i = 0u; i < len; i++) {
@@ -434,25 +409,5 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
         }
     }
-    if (done != prm.steps) {
-        result[id] = vec4<f32>(prm.fail_fitness, 0.0, 0.0, -1.0);
-        return;
-    }
-    var base = 0.0;
-    for (var i = 0u; i < NY; i++) {
-        let v = plant[o_y0 + i] / plant[o_ys + i];
-        base += v * v;
-    }
-    let residual = acc / (f32(prm.steps - start) * base);
-    var max_amp = 0.0;
-    var pen = 0.0;
-    for (var j = 0u; j < 3u; j++) {
-        max_amp = max(max_amp, amp[j]);
-        pen += max(amp[j] / prm.amp_limit - 1.0, 0.0);
-    }
-    if (!(finite(residual) && finite(max_amp)) || residual > prm.diverged_ratio) {
-        fail(id);
-        return;
-    }
-    result[id] = vec4<f32>(residual + prm.amp_penalty * pen, residual, max_amp, 1.0);
+    result[id] = loop_fitness(acc, amp, done, start, o_y0, o_ys);
 }

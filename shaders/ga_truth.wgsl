@@ -1,3 +1,4 @@
+// requires: ga_common.wgsl
 // GA fitness, second pass: the closed loop of each candidate's LQG compensator with a separate
 // truth plant (the identified full model of a design made on its reduction), one workgroup per
 // candidate.
@@ -20,30 +21,10 @@
 // 5 truth values (A_t nonzeros, then B_t, C_t, D_t). ok = -1 in the output: the loop was cut
 // short by the driver.
 
-const NU: u32 = 6u;
-const NY: u32 = 6u;
-const WG: u32 = 64u;
-const GSTRIDE: u32 = 132u;
 // most truth states (workgroup memory: two copies of the state)
 const TMAX: u32 = 1536u;
 
-struct Params {
-    n: u32,
-    steps: u32,
-    window: u32,
-    sda_iters: u32,
-    n_cand: u32,
-    nt: u32,
-    nnz: u32,
-    pad2: u32,
-    amp_limit: f32,
-    amp_penalty: f32,
-    diverged_ratio: f32,
-    fail_fitness: f32,
-};
 
-@group(0) @binding(0) var<uniform> prm: Params;
-@group(0) @binding(1) var<storage, read> plant: array<f32>;
 @group(0) @binding(2) var<storage, read> gains: array<f32>;
 @group(0) @binding(3) var<storage, read_write> result: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> truth_idx: array<u32>;
@@ -59,10 +40,6 @@ var<workgroup> u: array<f32, 6>;
 var<workgroup> e: array<f32, 6>;
 var<workgroup> yv: array<f32, 6>;
 var<workgroup> live: u32;
-
-fn finite(v: f32) -> bool {
-    return (bitcast<u32>(v) & 0x7f800000u) != 0x7f800000u;
-}
 
 @compute @workgroup_size(WG)
 fn main(
@@ -219,25 +196,5 @@ fn main(
     if (tid != 0u) {
         return;
     }
-    if (done != prm.steps) {
-        result[id] = vec4<f32>(prm.fail_fitness, 0.0, 0.0, -1.0);
-        return;
-    }
-    var base = 0.0;
-    for (var i = 0u; i < NY; i++) {
-        let v = plant[o_y0 + i] / plant[o_ys + i];
-        base += v * v;
-    }
-    let residual = acc / (f32(prm.steps - start) * base);
-    var max_amp = 0.0;
-    var pen = 0.0;
-    for (var j = 0u; j < 3u; j++) {
-        max_amp = max(max_amp, amp[j]);
-        pen += max(amp[j] / prm.amp_limit - 1.0, 0.0);
-    }
-    if (!(finite(residual) && finite(max_amp)) || residual > prm.diverged_ratio) {
-        result[id] = vec4<f32>(prm.fail_fitness, 0.0, 0.0, 0.0);
-        return;
-    }
-    result[id] = vec4<f32>(residual + prm.amp_penalty * pen, residual, max_amp, 1.0);
+    result[id] = loop_fitness(acc, amp, done, start, o_y0, o_ys);
 }

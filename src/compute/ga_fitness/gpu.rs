@@ -24,11 +24,17 @@ pub const MAX_TRUTH_STATES: usize = 1536;
 /// Words of `K_x` (6 x [`MAX_STATES`]) and `K_d` (6 x 6) per candidate (`GSTRIDE`).
 const GAIN_STRIDE: usize = NU * MAX_STATES + NU * NY;
 
-/// The WGSL source of the synthesis and the design-plant loop.
-pub const SHADER: &str = include_str!("../../../shaders/ga_fitness.wgsl");
+/// The WGSL source of the synthesis and the design-plant loop (`ga_common.wgsl` in front).
+pub const SHADER: &str = concat!(
+    include_str!("../../../shaders/ga_common.wgsl"),
+    include_str!("../../../shaders/ga_fitness.wgsl")
+);
 
-/// The WGSL source of the loop on a truth plant.
-pub const TRUTH_SHADER: &str = include_str!("../../../shaders/ga_truth.wgsl");
+/// The WGSL source of the loop on a truth plant (`ga_common.wgsl` in front).
+pub const TRUTH_SHADER: &str = concat!(
+    include_str!("../../../shaders/ga_common.wgsl"),
+    include_str!("../../../shaders/ga_truth.wgsl")
+);
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
