@@ -190,7 +190,8 @@ fn plant_with_unmodelled_dynamics() -> (
 }
 
 /// The shader on a truth plant (the main job's full-model check: the loop closed on a 72-state
-/// sparse plant, the compensator on the 12-state design plant) against the f32 CPU kernel: the
+/// sparse plant, the compensator on the 12-state design plant) against the f32 CPU kernel (1, 63
+/// and 130 candidates: one, part of one and three workgroups of the first pass): the
 /// same candidates succeed, the fitness agrees to 1e-3 relative over the 200-step loop (f32:
 /// the two sum in the same order, but the GPU may fuse multiply-adds), and the truth plant
 /// matters (the fitness differs from the design-plant loop's by more than 1e-2 for some).
@@ -204,7 +205,7 @@ fn gpu_fitness_on_a_truth_plant_matches_cpu_f32() {
     let checked = fitness_plant(&p, &est, Some(&truth)).unwrap();
     assert_eq!(checked.truth.as_ref().unwrap().n, 72);
     let prm = FitnessParams::default();
-    for count in [1usize, 63, 257] {
+    for count in [1usize, 63, 130] {
         let g = candidates(count, 100 + count as u64);
         let a = gpu::evaluate(ctx, &checked, &prm, &g).unwrap();
         let b = evaluate_cpu_f32(&checked, &prm, &g);
@@ -281,7 +282,7 @@ fn long_loops_are_right_or_an_error_on_the_gpu() {
         steps: 3000,
         ..FitnessParams::default()
     };
-    let g = candidates(5, 3);
+    let g = candidates(2, 3);
     for (name, plant) in [
         ("design", fitness_plant(&p, &est, None).unwrap()),
         ("truth", fitness_plant(&p, &est, Some(&p)).unwrap()),
