@@ -10,11 +10,10 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use hhc::compute::ga_fitness::{
-    evaluate_cpu_f32, evaluate_f64, gpu, kernel, Eval, FitnessParams, GENES,
+    evaluate_cpu_f32, evaluate_f64, gpu, kernel, seeded_candidates, Eval, FitnessParams, GENES,
 };
 use hhc::hhc::lqg::examples::lagged_plant;
 use hhc::hhc::lqg::{fitness_plant, kalman, NoiseOptions};
-use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use std::hint::black_box;
 use std::time::Duration;
@@ -24,10 +23,7 @@ fn bench_fitness(c: &mut Criterion) {
     let est = kalman(&p, &NoiseOptions::default()).unwrap();
     let data = fitness_plant(&p, &est, None).unwrap();
     let prm = FitnessParams::default();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-    let genes: Vec<[f64; GENES]> = (0..1024)
-        .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
-        .collect();
+    let genes = seeded_candidates(1024, 1);
     let mut g = c.benchmark_group("ga_fitness_pop1024_n12");
     g.sample_size(10).measurement_time(Duration::from_secs(5));
     g.throughput(Throughput::Elements(genes.len() as u64));
@@ -59,19 +55,15 @@ fn bench_fitness(c: &mut Criterion) {
 }
 
 fn bench_main_job_fitness(c: &mut Criterion) {
-    use hhc::hhc::lqg::LqgProblem;
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/plants/uh60a_c8513");
     let plant = hhc::hhc::plant::Plant::read(&dir).unwrap();
-    let dt = plant.sample_time_s();
-    let problem = LqgProblem::from_plant(&plant, dt).unwrap();
-    let est = kalman(&problem, &NoiseOptions::default()).unwrap();
-    let check = LqgProblem::check_of(&plant, dt).unwrap().unwrap();
-    let data = fitness_plant(&problem, &est, Some(&check)).unwrap();
+    let data = hhc::hhc::lqg::plant_folder_fitness(&plant, true).unwrap();
+    assert!(
+        data.truth.is_some(),
+        "the plant folder's full model is the check"
+    );
     let prm = FitnessParams::default();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-    let genes: Vec<[f64; GENES]> = (0..1024)
-        .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
-        .collect();
+    let genes = seeded_candidates(1024, 1);
     let mut g = c.benchmark_group("ga_fitness_uh60a_check_pop1024");
     g.sample_size(10).measurement_time(Duration::from_secs(5));
     g.throughput(Throughput::Elements(genes.len() as u64));

@@ -149,35 +149,27 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let n = prm.n;
-    let o_b = n * n;
-    let o_c = o_b + n * NU;
-    let o_d = o_c + NY * n;
-    let o_l = o_d + NY * NU;
-    let o_p = o_l + (n + NY) * NY;
-    let o_g = o_p + n * NU;
-    let o_y0 = o_g + NY * NU;
-    let o_ys = o_y0 + NY;
-    let o_us = o_ys + NY;
+    let po = plant_offsets(n);
 
     var a: M;
     var b: M;
     var c: M;
     var d: M;
     load(0u, n * n, &a);
-    load(o_b, n * NU, &b);
-    load(o_c, NY * n, &c);
-    load(o_d, NY * NU, &d);
+    load(po.b, n * NU, &b);
+    load(po.c, NY * n, &c);
+    load(po.d, NY * NU, &d);
 
     var q: array<f32, 6>;
     var r: array<f32, 6>;
     for (var i = 0u; i < NY; i++) {
         let al = exp2(genes[id * 12u + i] * LOG2_10);
-        let ys = plant[o_ys + i];
+        let ys = plant[po.ys + i];
         q[i] = al * al / (ys * ys);
     }
     for (var i = 0u; i < NU; i++) {
         let be = exp2(genes[id * 12u + NY + i] * LOG2_10);
-        let us = plant[o_us + i];
+        let us = plant[po.us + i];
         r[i] = be * be / (us * us);
     }
 
@@ -288,7 +280,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     // M = (G0'QG0 + R)^-1 G0'Q, K_d = (I + K_x P) M.
     var g0: M;
-    load(o_g, NY * NU, &g0);
+    load(po.g, NY * NU, &g0);
     for (var i = 0u; i < NY; i++) {
         for (var j = 0u; j < NU; j++) {
             t1[i * NU + j] = q[i] * g0[i * NU + j];
@@ -308,7 +300,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         fail(id);
         return;
     }
-    load(o_p, n * NU, &t0);
+    load(po.p, n * NU, &t0);
     mm(&kx, &t0, &t1, NU, n, NU);
     for (var i = 0u; i < NU; i++) {
         t1[i * NU + i] += 1.0;
@@ -354,7 +346,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         var y: array<f32, 6>;
         var e: array<f32, 6>;
         for (var i = 0u; i < NY; i++) {
-            var sy = plant[o_y0 + i];
+            var sy = plant[po.y0 + i];
             var sz = zd[i];
             for (var j = 0u; j < n; j++) {
                 sy += c[i * n + j] * x[j];
@@ -381,7 +373,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 sz += bu;
             }
             for (var j = 0u; j < NY; j++) {
-                sz += plant[o_l + i * NY + j] * e[j];
+                sz += plant[po.l + i * NY + j] * e[j];
             }
             xn[i] = sx;
             zxn[i] = sz;
@@ -389,7 +381,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         for (var i = 0u; i < NY; i++) {
             var s = zd[i];
             for (var j = 0u; j < NY; j++) {
-                s += plant[o_l + (n + i) * NY + j] * e[j];
+                s += plant[po.l + (n + i) * NY + j] * e[j];
             }
             zd[i] = s;
         }
@@ -398,7 +390,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         done += 1u;
         if (k >= start) {
             for (var i = 0u; i < NY; i++) {
-                let v = y[i] / plant[o_ys + i];
+                let v = y[i] / plant[po.ys + i];
                 acc += v * v;
             }
             for (var j = 0u; j < 3u; j++) {
@@ -409,5 +401,5 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
         }
     }
-    result[id] = loop_fitness(acc, amp, done, start, o_y0, o_ys);
+    result[id] = loop_fitness(acc, amp, done, start);
 }

@@ -49,15 +49,7 @@ fn main(
     let id = wid.x;
     let n = prm.n;
     let nt = prm.nt;
-    // the first pass's offsets in the plant data
-    let o_b = n * n;
-    let o_c = o_b + n * NU;
-    let o_d = o_c + NY * n;
-    let o_l = o_d + NY * NU;
-    let o_p = o_l + (n + NY) * NY;
-    let o_g = o_p + n * NU;
-    let o_y0 = o_g + NY * NU;
-    let o_ys = o_y0 + NY;
+    let po = plant_offsets(n);
     // the truth values: A_t nonzeros, B_t, C_t, D_t; the indices: row pointers, columns
     let t_b = prm.nnz;
     let t_c = t_b + nt * NU;
@@ -126,14 +118,14 @@ fn main(
         // outputs and innovation, one output per thread
         if (tid < NY) {
             let i = tid;
-            var sy = plant[o_y0 + i] + red[i * WG];
+            var sy = plant[po.y0 + i] + red[i * WG];
             var sz = zd[i];
             for (var j = 0u; j < n; j++) {
-                sz += plant[o_c + i * n + j] * zx[j];
+                sz += plant[po.c + i * n + j] * zx[j];
             }
             for (var j = 0u; j < NU; j++) {
                 sy += truth[t_d + i * NU + j] * u[j];
-                sz += plant[o_d + i * NU + j] * u[j];
+                sz += plant[po.d + i * NU + j] * u[j];
             }
             yv[i] = sy;
             e[i] = sy - sz;
@@ -158,17 +150,17 @@ fn main(
                 sz += plant[i * n + j] * zx[j];
             }
             for (var j = 0u; j < NU; j++) {
-                sz += plant[o_b + i * NU + j] * u[j];
+                sz += plant[po.b + i * NU + j] * u[j];
             }
             for (var j = 0u; j < NY; j++) {
-                sz += plant[o_l + i * NY + j] * e[j];
+                sz += plant[po.l + i * NY + j] * e[j];
             }
             zxn[i] = sz;
         } else if (tid >= 32u && tid < 32u + NY) {
             let i = tid - 32u;
             var s = zd[i];
             for (var j = 0u; j < NY; j++) {
-                s += plant[o_l + (n + i) * NY + j] * e[j];
+                s += plant[po.l + (n + i) * NY + j] * e[j];
             }
             zdn[i] = s;
         }
@@ -180,7 +172,7 @@ fn main(
         }
         if (tid == 0u && k >= start) {
             for (var i = 0u; i < NY; i++) {
-                let v = yv[i] / plant[o_ys + i];
+                let v = yv[i] / plant[po.ys + i];
                 acc += v * v;
             }
             for (var j = 0u; j < 3u; j++) {
@@ -196,5 +188,5 @@ fn main(
     if (tid != 0u) {
         return;
     }
-    result[id] = loop_fitness(acc, amp, done, start, o_y0, o_ys);
+    result[id] = loop_fitness(acc, amp, done, start);
 }

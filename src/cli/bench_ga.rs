@@ -8,9 +8,8 @@ use super::BackendArg;
 use anyhow::Context;
 use hhc::compute::ga_fitness::{self, Eval, FitnessParams, PlantData, GENES};
 use hhc::error::bad_input;
-use hhc::hhc::lqg::{self, LqgProblem, NoiseOptions};
+use hhc::hhc::lqg;
 use hhc::hhc::plant::Plant;
-use rand::{Rng, SeedableRng};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -49,20 +48,9 @@ pub fn run(a: GaArgs) -> anyhow::Result<i32> {
         )));
     }
     let plant = Plant::read(&a.plant)?;
-    let dt = plant.sample_time_s();
-    let problem = LqgProblem::from_plant(&plant, dt)?;
-    let est = lqg::kalman(&problem, &NoiseOptions::default())?;
-    let check = if a.no_check {
-        None
-    } else {
-        LqgProblem::check_of(&plant, dt)?
-    };
-    let data = lqg::fitness_plant(&problem, &est, check.as_ref())?;
+    let data = lqg::plant_folder_fitness(&plant, !a.no_check)?;
     let prm = FitnessParams::default();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-    let genes: Vec<[f64; GENES]> = (0..a.population)
-        .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
-        .collect();
+    let genes = ga_fitness::seeded_candidates(a.population, 1);
     let backend = a.backend.backend;
     let eval = || ga_fitness::evaluate(backend, &data, &prm, &genes).map_err(super::compute_error);
     let evals = eval()?; // warm-up (pipeline build, first touch)

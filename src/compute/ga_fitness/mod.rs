@@ -348,6 +348,16 @@ pub struct Eval {
     pub ok: bool,
 }
 
+/// `count` candidates with every gene uniform in [-3, 3] (weights within 1e-3..1e3), seeded: the
+/// benchmarks' population.
+pub fn seeded_candidates(count: usize, seed: u64) -> Vec<[f64; GENES]> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    (0..count)
+        .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
+        .collect()
+}
+
 /// f32 CPU evaluation of every candidate (the same arithmetic as the shader): batches of
 /// [`lanes::LANES`] candidates, one per lane, over rayon; each result is bit-identical to the
 /// per-candidate `kernel::evaluate::<f32>`.

@@ -600,3 +600,22 @@ pub fn fitness_plant(
         }),
     })
 }
+
+/// The GA's fitness data of a plant folder as `hhc design` sets it up: the design problem of
+/// the reduced model at the folder's sample time ([`Plant::sample_time_s`]), the Kalman gain for
+/// the default noise, and with `check` the full model as the plant the loop is closed on (when its
+/// sample time matches). What `hhc bench ga` and `benches/ga.rs` time.
+pub fn plant_folder_fitness(
+    plant: &Plant,
+    check: bool,
+) -> Result<crate::compute::ga_fitness::PlantData<f64>, LqgError> {
+    let dt = plant.sample_time_s();
+    let problem = LqgProblem::from_plant(plant, dt)?;
+    let est = kalman(&problem, &NoiseOptions::default())?;
+    let truth = if check {
+        LqgProblem::check_of(plant, dt)?
+    } else {
+        None
+    };
+    fitness_plant(&problem, &est, truth.as_ref())
+}
