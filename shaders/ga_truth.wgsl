@@ -62,7 +62,8 @@ fn main(
         // a failed synthesis keeps the first pass's output
         live = select(0u, 1u, id < prm.n_cand && result[id].w > 0.5);
     }
-    for (var j = tid; j < 2u * TMAX; j += WG) {
+    // the state at rest (the other half is written before it is read)
+    for (var j = tid; j < nt; j += WG) {
         xs[j] = 0.0;
     }
     if (tid < 16u) {
